@@ -46,8 +46,13 @@ P_FC = 12  # Coulomb friction force [N]
 P_VC = 13  # friction regularisation velocity [m/s]
 P_FBO = 14  # blow-off force (set pressure x piston area) [N]; inf when absent
 P_BOR = 15  # slope of the force-velocity law above blow-off, relative to below [-]
+# --- derived by packing.pack from the entries above (never set on their own) ----------------
+# reciprocals, so that the right-hand side multiplies instead of dividing (a division costs
+# several multiplications in the vectorised batch kernel)
+P_INV_M1 = 16  # 1 / sprung mass [1/kg]
+P_INV_M2 = 17  # 1 / unsprung mass [1/kg]
 # --- valves (eqs. 2.6-2.8): block of N_VALVE_PARAMS from P_VALVE1 and P_VALVE2 ----------------
-P_VALVE1 = 16
+P_VALVE1 = 18
 N_VALVE_PARAMS = 8
 P_VALVE2 = P_VALVE1 + N_VALVE_PARAMS
 V_ON = 0  # 1.0 when the valve exists

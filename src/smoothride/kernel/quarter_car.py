@@ -54,6 +54,8 @@ from smoothride.kernel.layout import (
     P_FBO,
     P_FC,
     P_G,
+    P_INV_M1,
+    P_INV_M2,
     P_K,
     P_KT,
     P_LIFT,
@@ -62,6 +64,7 @@ from smoothride.kernel.layout import (
     P_REB,
     P_ROAD,
     P_VALVE1,
+    P_VALVE2,
     P_VC,
     R_HEIGHT,
     R_KIND,
@@ -276,14 +279,16 @@ def _valve_rhs(p, pi, n, j, r, vr, mode, wheel_acc, v_rel):
 
 
 @njit(**_LANE)
-def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full):
+def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two_valves):
     """The right-hand side: ``ds = f(t, s)``, and with ``full`` the per-sample outputs ``o``.
 
     ``z`` is the road height at ``t`` and ``friction`` :func:`_friction_shape` of the state's
     relative velocity (both computed by the caller, as they may need calls that do not
     vectorise).  Array entry ``k`` is read at ``offset + k * n`` (see the section comment);
     ``mode`` holds one integer per valve (FREE or at a stop), and a valve at a stop is frozen.
-    Without ``full`` only ``ds`` is written.
+    Without ``full`` only ``ds`` is written.  Without ``two_valves`` the second (down) valve
+    is taken to be absent and not evaluated: the result is the same, bit for bit, as with it
+    when it is absent (the batch kernel passes it as a constant, so the test compiles away).
     """
     x = s[si + S_X * n]
     vx = s[si + S_VX * n]
@@ -291,31 +296,34 @@ def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full):
     vy = s[si + S_VY * n]
     r1 = s[si + S_R1 * n]
     vr1 = s[si + (S_R1 + 1) * n]
-    r2 = s[si + (S_R1 + 2) * n]
-    vr2 = s[si + (S_R1 + 3) * n]
     mode1 = mode[mi]
-    mode2 = mode[mi + n]
     v_rel = vy - vx
     a1, a1_rate = _valve_area(p, pi, n, P_VALVE1, r1, vr1, mode1)
-    a2, a2_rate = _valve_area(p, pi, n, P_VALVE1 + N_VALVE_PARAMS, r2, vr2, mode2)
-    area = p[pi + P_AC * n] + a1 + a2
+    a2, a2_rate = 0.0, 0.0
+    if two_valves:
+        r2 = s[si + (S_R1 + 2) * n]
+        vr2 = s[si + (S_R1 + 3) * n]
+        mode2 = mode[mi + n]
+        a2, a2_rate = _valve_area(p, pi, n, P_VALVE1 + N_VALVE_PARAMS, r2, vr2, mode2)
+    inv_area = 1.0 / (p[pi + P_AC * n] + a1 + a2)
     piston = p[pi + P_A * n]
-    ratio = piston / area
+    ratio = piston * inv_area
     f_linear = _damper_linear(v_rel, ratio, p, pi, n)
     force = _damper_total(f_linear, friction, p, pi, n)
-    m1 = p[pi + P_M1 * n]
-    m2 = p[pi + P_M2 * n]
     k = p[pi + P_K * n]
     tire = p[pi + P_KT * n] * (z - y)
-    static_load = (m1 + m2) * p[pi + P_G * n]
+    static_load = (p[pi + P_M1 * n] + p[pi + P_M2 * n]) * p[pi + P_G * n]
     lift = p[pi + P_LIFT * n]
     if lift > 0.0 and tire < -static_load:
         tire = -static_load
     spring = k * (y - x)
-    ax = (force + spring) / m1
-    ay = (tire - force - spring) / m2
+    inv_m1 = p[pi + P_INV_M1 * n]
+    ax = (force + spring) * inv_m1
+    ay = (tire - force - spring) * p[pi + P_INV_M2 * n]
     dr1, dvr1 = _valve_rhs(p, pi, n, 0, r1, vr1, mode1, ay, v_rel)
-    dr2, dvr2 = _valve_rhs(p, pi, n, 1, r2, vr2, mode2, ay, v_rel)
+    dr2, dvr2 = 0.0, 0.0
+    if two_valves:
+        dr2, dvr2 = _valve_rhs(p, pi, n, 1, r2, vr2, mode2, ay, v_rel)
     ds[di + S_X * n] = vx
     ds[di + S_VX * n] = ax
     ds[di + S_Y * n] = vy
@@ -326,12 +334,12 @@ def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full):
     ds[di + (S_R1 + 3) * n] = dvr2
     ds[di + S_E * n] = force * v_rel
     if full:
-        ratio_rate = -ratio * ratio / piston * (a1_rate + a2_rate)
+        ratio_rate = -ratio * inv_area * (a1_rate + a2_rate)
         rel_acc = ay - ax
         rate = _damper_rate(f_linear, v_rel, rel_acc, ratio, ratio_rate, p, pi, n)
         o[oi + O_ACC_BODY * n] = ax
         o[oi + O_ACC_WHEEL * n] = ay
-        o[oi + O_JERK * n] = (k * v_rel + rate) / m1
+        o[oi + O_JERK * n] = (k * v_rel + rate) * inv_m1
         o[oi + O_FORCE * n] = force
         o[oi + O_RATIO * n] = ratio
         o[oi + O_ROAD * n] = z
@@ -346,7 +354,7 @@ def evaluate(t, s, mode, p, rt, rz, ds, o):
     """
     z = _road_at(t, p, 0, 1, rt, rz)
     friction = _friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
-    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, True)
+    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, True, True)
 
 
 @njit(**_HOT)
@@ -354,7 +362,7 @@ def _derivative(t, s, mode, p, rt, rz, ds):
     """Right-hand side only (RK4's inner stages): :func:`evaluate` without the outputs."""
     z = _road_at(t, p, 0, 1, rt, rz)
     friction = _friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
-    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, ds, 0, False)
+    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, ds, 0, False, True)
 
 
 @njit(**_HOT)
@@ -382,14 +390,14 @@ def _leaves_travel(r, r_max):
 
 
 @njit(**_LANE)
-def _has_event(o, oi, s, si, mode, mi, p, pi, n):
+def _has_event(o, oi, s, si, mode, mi, p, pi, n, two_valves):
     """Whether a step ending at ``s`` (outputs ``o``) crosses a stop or a release of any valve.
 
     The same test as :func:`event_step`'s first pass: a free valve past a stop, or a valve at
-    a stop that the forces now push away from it.
+    a stop that the forces now push away from it.  ``two_valves`` as in :func:`_eval_at`.
     """
     hit = False
-    for j in range(N_VALVES):
+    for j in range(N_VALVES if two_valves else 1):
         base = P_VALVE1 + j * N_VALVE_PARAMS
         on = p[pi + (base + V_ON) * n]
         r_max = p[pi + (base + V_RMAX) * n]
@@ -748,7 +756,7 @@ _W_ROWS = _W_MODE + N_VALVES
 
 
 @njit(**_HOT)
-def _lane_stage(w, src, k, a, frictional, zrow, dst, full):
+def _lane_stage(w, src, k, a, frictional, zrow, dst, full, two_valves):
     """One RK4 stage for all lanes: ``tmp = src + a h k``, then ``dst = f(tmp)``.
 
     With ``full`` the outputs go to the output rows too.  ``frictional`` says whether a lane
@@ -765,27 +773,38 @@ def _lane_stage(w, src, k, a, frictional, zrow, dst, full):
     for l in range(LANES):
         _eval_at(
             0.0, w[zrow * LANES + l], w[_W_FR * LANES + l], w, _W_TMP * LANES + l, w, _W_MODE * LANES + l, w, _W_P * LANES + l, LANES,
-            w, dst * LANES + l, w, _W_O * LANES + l, full,
+            w, dst * LANES + l, w, _W_O * LANES + l, full, two_valves,
         )
 
 
 @njit(**_HOT)
-def _lane_step(w, rt, rz, frictional, piecewise, road_kind):
+def _lane_roads(w, kind):
+    """Road heights at mid-step and at the end of the step of every lane (rows ``_W_ZH``,
+    ``_W_ZE``), for lanes that all have the piecewise road ``kind``."""
+    b = _W_P + P_ROAD
+    for l in range(LANES):
+        t = w[_W_T * LANES + l]
+        h = w[_W_H * LANES + l]
+        height, t0, rate = w[(b + R_HEIGHT) * LANES + l], w[(b + R_T0) * LANES + l], w[(b + R_RATE) * LANES + l]
+        w[_W_ZH * LANES + l] = _road_piecewise(t + 0.5 * h, kind, height, t0, rate)
+        w[_W_ZE * LANES + l] = _road_piecewise(t + h, kind, height, t0, rate)
+
+
+@njit(**_HOT)
+def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves):
     """One RK4 step of every lane with its valve modes held; flags the lanes with an event.
 
     The step is computed exactly as :func:`rk4_step` does it; a lane without an event takes
     it (state and first-same-as-last derivative), a lane with one keeps its start state and
     is flagged in row ``_W_EV`` to be redone by :func:`event_step`.  Returns the flag count.
     """
-    b = P_ROAD
-    if piecewise:
-        for l in range(LANES):
-            t = w[_W_T * LANES + l]
-            h = w[_W_H * LANES + l]
-            kind, zh, t0 = road_kind, w[(_W_P + b + R_HEIGHT) * LANES + l], w[(_W_P + b + R_T0) * LANES + l]
-            rate = w[(_W_P + b + R_RATE) * LANES + l]
-            w[_W_ZH * LANES + l] = _road_piecewise(t + 0.5 * h, kind, zh, t0, rate)
-            w[_W_ZE * LANES + l] = _road_piecewise(t + h, kind, zh, t0, rate)
+    # the road kind as a constant in each call, so that each loop computes only its own road
+    if piecewise and road_kind == ROAD_STEP:
+        _lane_roads(w, ROAD_STEP)
+    elif piecewise and road_kind == ROAD_RAMP:
+        _lane_roads(w, ROAD_RAMP)
+    elif piecewise:
+        _lane_roads(w, ROAD_BUMP)
     else:
         for l in range(LANES):
             t = w[_W_T * LANES + l]
@@ -793,9 +812,9 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind):
             w[_W_ZH * LANES + l] = _road_at(t + 0.5 * h, w, _W_P * LANES + l, LANES, rt, rz)
             w[_W_ZE * LANES + l] = _road_at(t + h, w, _W_P * LANES + l, LANES, rt, rz)
     # the stages of rk4_step: tmp = s + 0.5 h k1, s + 0.5 h k2, s + h k3
-    _lane_stage(w, _W_S, _W_K1, 0.5, frictional, _W_ZH, _W_K2, False)
-    _lane_stage(w, _W_S, _W_K2, 0.5, frictional, _W_ZH, _W_K3, False)
-    _lane_stage(w, _W_S, _W_K3, 1.0, frictional, _W_ZE, _W_K4, False)
+    _lane_stage(w, _W_S, _W_K1, 0.5, frictional, _W_ZH, _W_K2, False, two_valves)
+    _lane_stage(w, _W_S, _W_K2, 0.5, frictional, _W_ZH, _W_K3, False, two_valves)
+    _lane_stage(w, _W_S, _W_K3, 1.0, frictional, _W_ZE, _W_K4, False, two_valves)
     for l in range(LANES):
         h6 = w[_W_H * LANES + l] / 6.0
         for i in range(N_STATES):
@@ -812,9 +831,11 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind):
     for l in range(LANES):
         _eval_at(
             0.0, w[_W_ZE * LANES + l], w[_W_FR * LANES + l], w, _W_OUT * LANES + l, w, _W_MODE * LANES + l,
-            w, _W_P * LANES + l, LANES, w, _W_DS * LANES + l, w, _W_O * LANES + l, True,
+            w, _W_P * LANES + l, LANES, w, _W_DS * LANES + l, w, _W_O * LANES + l, True, two_valves,
         )
-        event = _has_event(w, _W_O * LANES + l, w, _W_OUT * LANES + l, w, _W_MODE * LANES + l, w, _W_P * LANES + l, LANES)
+        event = _has_event(
+            w, _W_O * LANES + l, w, _W_OUT * LANES + l, w, _W_MODE * LANES + l, w, _W_P * LANES + l, LANES, two_valves
+        )
         w[_W_EV * LANES + l] = 1.0 if event else 0.0
         for i in range(N_STATES):
             s_old, k_old = w[(_W_S + i) * LANES + l], w[(_W_K1 + i) * LANES + l]
@@ -880,6 +901,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
     o = np.empty(N_OUTPUTS)
     m = np.empty(N_VALVES, dtype=np.int64)
     frictional = False
+    two_valves = False
     piecewise = True
     road_kind = int(params[cases[0], P_ROAD + R_KIND])
     common = n_steps[cases[0]]
@@ -889,6 +911,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
         for k in range(N_PARAMS):
             w[(_W_P + k) * LANES + l] = p[k]
         frictional = frictional or p[P_FC] > 0.0
+        two_valves = two_valves or p[P_VALVE2 + V_ON] > 0.0
         kind = int(p[P_ROAD + R_KIND])
         piecewise = piecewise and kind == road_kind and (kind == ROAD_STEP or kind == ROAD_RAMP or kind == ROAD_BUMP)
         common = min(common, n_steps[c])
@@ -902,7 +925,12 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
     for step in range(1, common + 1):
         for l in range(LANES):
             w[_W_T * LANES + l] = t0 + (step - 1) * w[_W_H * LANES + l]
-        if _lane_step(w, rt, rz, frictional, piecewise, road_kind) > 0:
+        # two_valves as a constant in each call, so that each compiled step has only its valves
+        if two_valves:
+            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, True)
+        else:
+            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, False)
+        if n_events > 0:
             for l in range(LANES):
                 if w[_W_EV * LANES + l] != 0.0:
                     c = cases[min(l, n_real - 1)]

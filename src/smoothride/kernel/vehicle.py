@@ -36,6 +36,7 @@ from smoothride.kernel.layout import (
     P_LIFT,
     P_M1,
     P_M2,
+    P_INV_M2,
     P_VALVE1,
     V_ON,
     V_RMAX,
@@ -120,7 +121,7 @@ def evaluate(t, s, mode, pb, pc, geo, rt, rz, ds, o, scratch):
             tire = -static_load
         spring = pc[q + P_K] * (y - u)
         f_body = force + spring
-        ay = (tire - f_body) / pc[q + P_M2]
+        ay = (tire - f_body) * pc[q + P_INV_M2]
         fz += f_body
         mth += l * f_body
         mph += w * f_body

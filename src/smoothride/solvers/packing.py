@@ -73,6 +73,8 @@ def pack(car: QuarterCar, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarra
     p = damper_params(car.damper, car.gravity)
     p[L.P_M1] = car.sprung_mass
     p[L.P_M2] = car.unsprung_mass
+    p[L.P_INV_M1] = 1.0 / car.sprung_mass
+    p[L.P_INV_M2] = 1.0 / car.unsprung_mass
     p[L.P_K] = car.suspension_rate
     p[L.P_KT] = car.tire_rate
     p[L.P_G] = car.gravity

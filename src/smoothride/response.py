@@ -106,35 +106,60 @@ class Summary:
     @classmethod
     def from_metrics(cls, met, final_road_height: float, valve_travel: float | None) -> Summary:
         """Build from the kernel's metric vector (``kernel.quarter_car.M_*``; array or list)."""
-        n = met[L.M_N_SAMPLES]
-        overshoot = math.nan
+        travel = math.nan if valve_travel is None else valve_travel
+        return cls.many_from_metrics(np.asarray(met, dtype=float)[None, :], final_road_height, np.array([travel]))[0]
+
+    @classmethod
+    def many_from_metrics(cls, met: np.ndarray, final_road_height: float, valve_travel: np.ndarray) -> list[Summary]:
+        """One summary per row of the kernel's metrics ``met`` (shape ``(n, N_METRICS)``).
+
+        ``final_road_height`` [m] is the road's final height (the overshoot's reference);
+        ``valve_travel`` [m] holds each case's r_max, NaN (or 0) for a case without a valve.
+        """
+        n = met[:, L.M_N_SAMPLES]
+        col = {name: met[:, i] for name, i in _METRIC_COLUMNS.items()}
         if math.isfinite(final_road_height) and final_road_height != 0.0:
-            extreme = met[L.M_MAX_X] if final_road_height > 0.0 else met[L.M_MIN_X]
-            overshoot = (extreme - final_road_height) / final_road_height * 100.0
-        opening = float(met[L.M_MAX_R1]) if valve_travel else math.nan
-        return cls(
-            overshoot_percent=float(overshoot),
-            max_acceleration=float(met[L.M_MAX_ACC]),
-            t_max_acceleration=float(met[L.M_T_MAX_ACC]),
-            min_acceleration=float(met[L.M_MIN_ACC]),
-            t_min_acceleration=float(met[L.M_T_MIN_ACC]),
-            max_jerk=float(met[L.M_MAX_JERK]),
-            t_max_jerk=float(met[L.M_T_MAX_JERK]),
-            min_jerk=float(met[L.M_MIN_JERK]),
-            t_min_jerk=float(met[L.M_T_MIN_JERK]),
-            rms_acceleration=float(math.sqrt(met[L.M_SUM_ACC2] / n)),
-            rms_jerk=float(math.sqrt(met[L.M_SUM_JERK2] / n)),
-            peak_suspension_travel=float(met[L.M_MAX_TRAVEL]),
-            peak_dynamic_tire_force=float(met[L.M_MAX_DYN_TIRE]),
-            damper_energy=float(met[L.M_ENERGY]),
-            max_valve_opening=opening,
-            max_valve_opening_fraction=opening / valve_travel if valve_travel else math.nan,
-            liftoff=bool(met[L.M_LIFTOFF] > 0.0),
-        )
+            extreme = met[:, L.M_MAX_X] if final_road_height > 0.0 else met[:, L.M_MIN_X]
+            col["overshoot_percent"] = (extreme - final_road_height) / final_road_height * 100.0
+        else:
+            col["overshoot_percent"] = np.full(len(met), math.nan)
+        col["rms_acceleration"] = np.sqrt(met[:, L.M_SUM_ACC2] / n)
+        col["rms_jerk"] = np.sqrt(met[:, L.M_SUM_JERK2] / n)
+        travel = np.asarray(valve_travel, dtype=float)
+        has_valve = np.isfinite(travel) & (travel != 0.0)
+        col["max_valve_opening"] = np.where(has_valve, met[:, L.M_MAX_R1], math.nan)
+        col["max_valve_opening_fraction"] = np.where(has_valve, met[:, L.M_MAX_R1] / np.where(has_valve, travel, 1.0), math.nan)
+        names = [f.name for f in fields(cls)]
+        columns = [col[name].tolist() for name in names[:-1]]  # Python floats; liftoff last
+        liftoff = (met[:, L.M_LIFTOFF] > 0.0).tolist()
+        # filled in directly: a frozen dataclass's __init__ sets each of its 17 fields through
+        # object.__setattr__, which made building the summaries a tenth of a batch's time
+        summaries = []
+        for row in zip(*columns, liftoff, strict=True):
+            summary = object.__new__(cls)
+            summary.__dict__.update(zip(names, row))
+            summaries.append(summary)
+        return summaries
 
     def as_dict(self) -> dict[str, float | bool]:
         """Field name to value, SI."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+#: the Summary fields that are metric columns as they stand (``kernel.layout.M_*``)
+_METRIC_COLUMNS = {
+    "max_acceleration": L.M_MAX_ACC,
+    "t_max_acceleration": L.M_T_MAX_ACC,
+    "min_acceleration": L.M_MIN_ACC,
+    "t_min_acceleration": L.M_T_MIN_ACC,
+    "max_jerk": L.M_MAX_JERK,
+    "t_max_jerk": L.M_T_MAX_JERK,
+    "min_jerk": L.M_MIN_JERK,
+    "t_min_jerk": L.M_T_MIN_JERK,
+    "peak_suspension_travel": L.M_MAX_TRAVEL,
+    "peak_dynamic_tire_force": L.M_MAX_DYN_TIRE,
+    "damper_energy": L.M_ENERGY,
+}
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from smoothride.errors import ParameterError
 from smoothride.response import Response, Summary, build_response
 from smoothride.roads.inputs import Ramp, SampledProfile, Sine, SquareBump, Step
@@ -99,11 +101,8 @@ def simulate_batch(cars, road, duration: float, solver: RK4 | None = None) -> li
     for car in cars:
         _check(car, road, duration)
     met = fixed_step.run_batch(cars, road, duration, solver)
-    final = road.final_height
-    return [
-        Summary.from_metrics(m, final, _valve_travel(car))
-        for m, car in zip(met.tolist(), cars, strict=True)  # Python floats: cheaper to read
-    ]
+    travel = np.array([_valve_travel(car) for car in cars], dtype=float)  # None -> NaN
+    return Summary.many_from_metrics(met, road.final_height, travel)
 
 
 def _valve_travel(car: QuarterCar) -> float | None:

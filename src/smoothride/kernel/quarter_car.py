@@ -729,7 +729,7 @@ def _metrics_update(met, t, s, o, p):
 
 # --- the batch kernel: blocks of LANES cases, structure of arrays ---------------------------
 #: cases integrated side by side; the loops over them are what the compiler vectorises
-LANES = 16
+LANES = 32
 # rows of a block's work array (each row holds one quantity for the LANES cases)
 _W_S = 0  # state at the start of the step
 _W_K1 = _W_S + N_STATES  # derivative there (first same as last)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,9 +39,9 @@ class RK4:
         """The step used for ``car`` [s], checked against its fastest mode."""
         return modes.checked_step(car, self.dt)
 
-    def steps_for(self, cars) -> np.ndarray:
-        """:meth:`step_for` of many cars at once [s]."""
-        return modes.checked_steps(cars, self.dt)
+    def steps_for(self, cars, params: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`step_for` of many cars at once [s] (``params``: their packed rows, if at hand)."""
+        return modes.checked_steps(cars, self.dt, params)
 
 
 #: more steps than this in one run are refused (about a day of computing on one core)
@@ -51,13 +50,20 @@ MAX_STEPS = 10**9
 
 def step_count(duration: float, dt: float) -> int:
     """Number of steps of size ``dt`` covering ``duration`` (the last one may end past it)."""
-    n = duration / dt
-    if not n <= MAX_STEPS:
+    return int(step_counts(duration, np.array([dt]))[0])
+
+
+def step_counts(duration: float, dts: np.ndarray) -> np.ndarray:
+    """:func:`step_count` for each step of ``dts`` (int64 array)."""
+    n = duration / dts
+    too_many = ~(n <= MAX_STEPS)
+    if np.any(too_many):
+        i = int(np.argmax(too_many))
         raise SolverError(
-            f"duration = {duration:g} s at dt = {dt:g} s needs {n:.3g} steps (more than {MAX_STEPS:.0e}): "
+            f"duration = {duration:g} s at dt = {dts[i]:g} s needs {n[i]:.3g} steps (more than {MAX_STEPS:.0e}): "
             f"check the model's masses and rates, which set the step, or shorten the duration"
         )
-    return max(1, int(math.ceil(n - 1e-9)))
+    return np.maximum(1, np.ceil(n - 1e-9)).astype(np.int64)
 
 
 def run(car, road, duration: float, solver: RK4, initial=None):
@@ -86,8 +92,8 @@ def run_batch(cars, road, duration: float, solver: RK4 | None = None) -> np.ndar
     packed = [pack(car, road) for car in cars]
     params = np.stack([p for p, _, _ in packed])
     _, rt, rz = packed[0]
-    dts = solver.steps_for(cars)
-    n_steps = np.array([step_count(duration, dt) for dt in dts], dtype=np.int64)
+    dts = solver.steps_for(cars, params)
+    n_steps = step_counts(duration, dts)
     s0 = np.tile(rest_state(), (len(cars), 1))
     return integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps)
 

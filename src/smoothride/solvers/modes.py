@@ -11,8 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from smoothride.dampers import InertialValveDamper
 from smoothride.errors import StepTooLargeError
+from smoothride.kernel import layout as L
+from smoothride.solvers.packing import car_params
 from smoothride.vehicles import QuarterCar
 
 #: steps per period of the fastest mode, the thesis's rule
@@ -34,25 +35,8 @@ class Mode:
         return 2.0 * math.pi / self.rate
 
 
-def _orifice(car: QuarterCar):
-    damper = car.damper
-    return damper.orifice if isinstance(damper, InertialValveDamper) else damper
-
-
-def _linear_damping(car: QuarterCar) -> float:
-    """Slope of the damper force at rest with the valves closed [N s/m] (friction included)."""
-    orifice = _orifice(car)
-    c = orifice.viscous_coefficient * orifice.orifice_ratio * max(
-        orifice.compression_factor, orifice.rebound_factor
-    )
-    if orifice.coulomb_friction > 0.0:
-        c += orifice.coulomb_friction / orifice.friction_velocity
-    return c
-
-
 def _system_matrices(m1, m2, k, kt, c) -> np.ndarray:
-    """State matrices of the linearised car, shape ``(..., 4, 4)`` for arrays of parameters."""
-    m1, m2, k, kt, c = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (m1, m2, k, kt, c)))
+    """State matrices of the linearised car, shape ``(n, 4, 4)`` for arrays of parameters."""
     a = np.zeros(m1.shape + (4, 4))
     a[..., 0, 1] = 1.0
     a[..., 1, 0], a[..., 1, 1], a[..., 1, 2], a[..., 1, 3] = -k / m1, -c / m1, k / m1, c / m1
@@ -61,41 +45,47 @@ def _system_matrices(m1, m2, k, kt, c) -> np.ndarray:
     return a
 
 
-def _valves(car: QuarterCar):
-    damper = car.damper
-    if isinstance(damper, InertialValveDamper):
-        for name, valve in (("valve", damper.valve), ("down valve", damper.down_valve)):
-            if valve is not None:
-                yield name, valve
+def mode_rates(params: np.ndarray) -> np.ndarray:
+    """|lambda| of each case's modes [rad/s], shape ``(n, 4)``: body, wheel hop, valve, down valve.
+
+    ``params`` are packed parameter rows (``kernel.layout``), shape ``(n, N_PARAMS)``.  The car
+    is linearised at rest: the damper's slope Cv m with the valves closed (the larger of the
+    compression and rebound factors, plus F_c / v_c of the regularised friction); each valve's
+    rate is its own sqrt(K / M), 0 where there is no such valve.
+    """
+    p = np.atleast_2d(params)
+    fc, vc = p[:, L.P_FC], p[:, L.P_VC]
+    friction = np.divide(fc, vc, out=np.zeros_like(fc), where=fc > 0.0)
+    c = p[:, L.P_CV] * (p[:, L.P_A] / p[:, L.P_AC]) * np.maximum(p[:, L.P_COMP], p[:, L.P_REB]) + friction
+    lam = np.abs(np.linalg.eigvals(_system_matrices(p[:, L.P_M1], p[:, L.P_M2], p[:, L.P_K], p[:, L.P_KT], c)))
+    rates = np.empty((p.shape[0], 4))
+    rates[:, 0], rates[:, 1] = lam.min(axis=1), lam.max(axis=1)
+    for col, base in ((2, L.P_VALVE1), (3, L.P_VALVE2)):
+        on = p[:, base + L.V_ON] > 0.0
+        rates[:, col] = np.where(on, np.sqrt(np.where(on, p[:, base + L.V_W2], 0.0)), 0.0)
+    return rates
+
+
+_MODE_NAMES = ("body", "wheel hop", "valve", "down valve")
 
 
 def linear_modes(car: QuarterCar) -> list[Mode]:
-    """Modes of the car linearised at rest (damper slope Cv m with the valves closed, and at
-    full opening where that is faster), plus each valve's own mode."""
-    a = _system_matrices(car.sprung_mass, car.unsprung_mass, car.suspension_rate, car.tire_rate, _linear_damping(car))
-    lam = np.abs(np.linalg.eigvals(a))
-    modes = [Mode("body", float(np.min(lam))), Mode("wheel hop", float(np.max(lam)))]
-    modes.extend(Mode(name, valve.natural_frequency) for name, valve in _valves(car))
-    return modes
+    """Modes of the car linearised at rest (see :func:`mode_rates`), each valve's included."""
+    rates = mode_rates(car_params(car))[0]
+    return [Mode(name, float(rate)) for i, (name, rate) in enumerate(zip(_MODE_NAMES, rates)) if i < 2 or rate > 0.0]
 
 
-def fastest_rates(cars) -> np.ndarray:
-    """|lambda| of the fastest mode of each car [rad/s]: :func:`fastest_mode` for many cars,
-    with one eigenvalue computation for all of them."""
+def fastest_rates(params: np.ndarray) -> np.ndarray:
+    """|lambda| of the fastest mode of each packed case [rad/s] (see :func:`mode_rates`)."""
+    return mode_rates(params).max(axis=1)
+
+
+def checked_steps(cars, dt: float | None, params: np.ndarray | None = None) -> np.ndarray:
+    """:func:`checked_step` for many cars at once [s]; ``params`` are their packed rows, if at hand."""
     cars = list(cars)
-    rows = np.array(
-        [(c.sprung_mass, c.unsprung_mass, c.suspension_rate, c.tire_rate, _linear_damping(c)) for c in cars],
-        dtype=float,
-    ).reshape(len(cars), 5)
-    lam = np.abs(np.linalg.eigvals(_system_matrices(*rows.T))).max(axis=1)
-    valve = np.array([max((v.natural_frequency for _, v in _valves(c)), default=0.0) for c in cars])
-    return np.maximum(lam, valve)
-
-
-def checked_steps(cars, dt: float | None) -> np.ndarray:
-    """:func:`checked_step` for many cars at once [s]."""
-    cars = list(cars)
-    rate = fastest_rates(cars)
+    if params is None:
+        params = np.array([car_params(car) for car in cars]).reshape(len(cars), -1)
+    rate = fastest_rates(params)
     if dt is None:
         return 2.0 * math.pi / rate / STEPS_PER_PERIOD
     for i in np.flatnonzero(rate * dt > _STABILITY_LIMIT):

@@ -70,6 +70,13 @@ def road_params(p: np.ndarray, road: Road) -> tuple[np.ndarray, np.ndarray]:
 
 def pack(car: QuarterCar, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(params, road_times, road_heights)`` for one quarter-car case."""
+    p = car_params(car)
+    rt, rz = road_params(p, road)
+    return p, rt, rz
+
+
+def car_params(car: QuarterCar) -> np.ndarray:
+    """A full parameter vector with the car's entries filled (all but the road's)."""
     p = damper_params(car.damper, car.gravity)
     p[L.P_M1] = car.sprung_mass
     p[L.P_M2] = car.unsprung_mass
@@ -79,8 +86,7 @@ def pack(car: QuarterCar, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarra
     p[L.P_KT] = car.tire_rate
     p[L.P_G] = car.gravity
     p[L.P_LIFT] = 1.0 if car.tire_can_lift else 0.0
-    rt, rz = road_params(p, road)
-    return p, rt, rz
+    return p
 
 
 def rest_state() -> np.ndarray:

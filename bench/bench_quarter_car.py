@@ -1,10 +1,12 @@
 """Benchmark: N step responses of shock #1 with randomly perturbed parameters.
 
-Prints simulations per second for the batch kernel (all cores), the single-run kernel and
-scipy's solve_ivp (LSODA, rtol 1e-6) on a subset, their ratios measured in this run, and the
-peak-jerk agreement with a tight-tolerance adaptive solution.
+Prints simulations per second for the batch kernel (all cores; through ``simulate_batch``, and
+its kernel alone), the single-run kernel and scipy's solve_ivp (LSODA, rtol 1e-6) on a subset,
+their ratios measured in this run, and the peak-jerk agreement with a tight-tolerance adaptive
+solution.  The engines run in interleaved rounds and the best of each is reported, as the speed
+of a shared machine drifts by up to 2x within a minute.
 
-    python bench/bench_quarter_car.py [--n 10000] [--ivp 20] [--duration 1.0]
+    python bench/bench_quarter_car.py [--n 10000] [--ivp 20] [--duration 1.0] [--rounds 3]
 """
 
 from __future__ import annotations
@@ -17,7 +19,11 @@ from dataclasses import replace
 import numpy as np
 
 import smoothride as sr
+from smoothride.kernel.layout import N_STATES
+from smoothride.kernel.quarter_car import integrate_batch
 from smoothride.presets import thesis_car
+from smoothride.solvers.fixed_step import step_counts
+from smoothride.solvers.packing import pack_many
 
 INCH = 0.0254
 
@@ -43,47 +49,66 @@ def perturbed_cars(n: int, seed: int = 0):
     return cars
 
 
+def _best_rate(run, n: int, rounds: int) -> tuple[float, list[float], object]:
+    """Best simulations/s of ``rounds`` calls of ``run`` (n simulations each), every rate, last result."""
+    rates, result = [], None
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        result = run()
+        rates.append(n / (time.perf_counter() - t0))
+    return max(rates), rates, result
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=10_000, help="batch size")
     ap.add_argument("--ivp", type=int, default=20, help="cases run through solve_ivp and the single-run kernel")
     ap.add_argument("--duration", type=float, default=1.0, help="simulated time [s]")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="interleaved rounds (batch, single, solve_ivp); the best of each is reported")
     args = ap.parse_args()
     road = sr.Step(INCH)
     cars = perturbed_cars(args.n)
     subset = cars[: args.ivp]
+    ivp = sr.Adaptive(method="LSODA", rtol=1e-6, atol=1e-9)
 
     # warm up (compile or load the cache) outside the timings
     sr.simulate_batch(cars[:4], road, 0.01)
     sr.simulate(cars[0], road, 0.01)
+    sr.simulate(cars[0], road, 0.01, ivp)
 
-    t0 = time.perf_counter()
-    batch = sr.simulate_batch(cars, road, args.duration)
-    t_batch = time.perf_counter() - t0
+    # the kernel alone: packed arrays in, metrics out (no per-case Python work)
+    params, rt, rz = pack_many(cars, road)
+    dts = sr.RK4().steps_for(cars, params)
+    n_steps = step_counts(args.duration, dts)
+    s0 = np.zeros((args.n, N_STATES))
 
-    t0 = time.perf_counter()
-    single = [sr.simulate(c, road, args.duration).summary() for c in subset]
-    t_single = time.perf_counter() - t0
-
-    ivp = sr.Adaptive(method="LSODA", rtol=1e-6, atol=1e-9)
-    t0 = time.perf_counter()
-    loose = [sr.simulate(c, road, args.duration, ivp).summary() for c in subset]
-    t_ivp = time.perf_counter() - t0
+    rows = {"batch": [], "kernel": [], "single": [], "ivp": []}
+    for _ in range(args.rounds):  # interleaved, so that each engine sees the same machine load
+        rows["batch"].append(_best_rate(lambda: sr.simulate_batch(cars, road, args.duration), args.n, 1))
+        rows["kernel"].append(_best_rate(lambda: integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps), args.n, 1))
+        rows["single"].append(_best_rate(lambda: [sr.simulate(c, road, args.duration).summary() for c in subset],
+                                         len(subset), 1))
+        rows["ivp"].append(_best_rate(lambda: [sr.simulate(c, road, args.duration, ivp).summary() for c in subset],
+                                      len(subset), 1))
+    best = {k: max(r[0] for r in v) for k, v in rows.items()}
+    batch, single, loose = rows["batch"][-1][2], rows["single"][-1][2], rows["ivp"][-1][2]
+    per_round = [b[0] / i[0] for b, i in zip(rows["batch"], rows["ivp"], strict=True)]
 
     tight = sr.Adaptive(method="LSODA", rtol=1e-10, atol=1e-13, output_dt=1e-5)
     ref = [sr.simulate(c, road, args.duration, tight).summary() for c in subset]
-
-    rate_batch = args.n / t_batch
-    rate_single = len(subset) / t_single
-    rate_ivp = len(subset) / t_ivp
     err_batch = max(abs(b.max_jerk / r.max_jerk - 1) for b, r in zip(batch, ref))
     err_ivp = max(abs(b.max_jerk / r.max_jerk - 1) for b, r in zip(loose, ref))
     dt = sr.RK4().step_for(cars[0])
     print(f"cores: {os.cpu_count()}, cases: {args.n}, simulated {args.duration} s, RK4 dt ~ {dt:.3g} s "
-          f"({int(args.duration / dt)} steps)")
-    print(f"batch kernel (all cores) : {rate_batch:10.0f} simulations/s")
-    print(f"single-run kernel        : {rate_single:10.1f} simulations/s   (batch / single = {rate_batch / rate_single:.1f}x)")
-    print(f"solve_ivp LSODA rtol 1e-6: {rate_ivp:10.2f} simulations/s   (batch / solve_ivp = {rate_batch / rate_ivp:.0f}x)")
+          f"({int(args.duration / dt)} steps), best of {args.rounds} interleaved rounds")
+    print(f"batch (simulate_batch, all cores): {best['batch']:10.0f} simulations/s")
+    print(f"  its kernel alone (arrays in)   : {best['kernel']:10.0f} simulations/s")
+    print(f"single-run kernel (simulate)     : {best['single']:10.1f} simulations/s   "
+          f"(batch / single = {best['batch'] / best['single']:.1f}x)")
+    print(f"solve_ivp LSODA rtol 1e-6        : {best['ivp']:10.2f} simulations/s   "
+          f"(batch / solve_ivp = {best['batch'] / best['ivp']:.0f}x; per round "
+          f"{', '.join(f'{r:.0f}x' for r in per_round)})")
     print(f"peak jerk vs tight adaptive (rtol 1e-10), worst of {len(subset)}: batch {err_batch:.3%}, "
           f"solve_ivp rtol 1e-6 {err_ivp:.3%}")
     assert all(abs(s.max_jerk - b.max_jerk) <= 1e-9 * abs(b.max_jerk) for s, b in zip(single, batch))

@@ -260,6 +260,48 @@ def test_batch_equals_single_runs():
                 assert getattr(b, key) == pytest.approx(value, rel=1e-12, abs=1e-15), key
 
 
+@pytest.mark.parametrize("road", [sr.Step(INCH), sr.Ramp(INCH, 15.4 * INCH), sr.SquareBump(INCH, 0.3, 9.0),
+                                  sr.Sine.from_angular(INCH, 25.0)], ids=["step", "ramp", "bump", "sine"])
+def test_batch_equals_single_runs_for_every_damper(road):
+    """Every damper of the passivity test, each road kind: in blocks with and without a down
+    valve or friction (the batch compiles those away per block), the batch's metrics are the
+    single runs' to the last bit."""
+    from dataclasses import replace
+
+    dampers = list(_dampers().values())
+    base = thesis_car(1)
+    with_all = [replace(base, damper=d) for d in dampers]
+    plain = [replace(base, damper=d) for d in dampers if getattr(d, "down_valve", None) is None
+             and getattr(d, "coulomb_friction", 0.0) == 0.0]
+    for cars in (with_all, plain):
+        for car, b in zip(cars, sr.simulate_batch(cars, road, 0.4), strict=True):
+            single = sr.simulate(car, road, 0.4).summary()
+            for key, value in single.as_dict().items():
+                same = (np.isnan(value) and np.isnan(getattr(b, key))) if isinstance(value, float) and np.isnan(value) \
+                    else getattr(b, key) == value
+                assert same, (key, getattr(b, key), value)
+
+
+def test_mode_rates_match_the_two_mass_closed_form():
+    """Undamped: omega^2 are the roots of m1 m2 w^4 - (m1 (k + Kt) + m2 k) w^2 + k Kt = 0; a
+    valve's rate is sqrt(K / M), and a car without a valve has no valve mode."""
+    from smoothride.solvers import modes
+    from smoothride.solvers.packing import car_params
+
+    car = thesis_car(1)
+    m1, m2, k, kt = car.sprung_mass, car.unsprung_mass, car.suspension_rate, car.tire_rate
+    w2 = np.sort(np.roots([m1 * m2, -(m1 * (k + kt) + m2 * k), k * kt]).real)
+    rates = modes.mode_rates(car_params(undamped(car)))[0]
+    assert rates[:2] == pytest.approx(np.sqrt(w2), rel=1e-12)
+    valve = car.damper.valve
+    full = modes.mode_rates(car_params(car))[0]
+    assert full[2] == pytest.approx(np.sqrt(valve.spring_rate / valve.mass), rel=1e-15) and full[3] == 0.0
+    assert [m.name for m in modes.linear_modes(undamped(car))] == ["body", "wheel hop"]
+    assert [m.name for m in modes.linear_modes(car)] == ["body", "wheel hop", "valve"]
+    assert modes.fastest_rates(np.stack([car_params(car), car_params(undamped(car))])) == pytest.approx(
+        [full.max(), rates.max()], rel=1e-15)
+
+
 def test_step_too_large_is_refused(shock1):
     with pytest.raises(sr.StepTooLargeError, match="mode") as info:
         sr.simulate(shock1, sr.Step(INCH), 0.1, sr.RK4(dt=0.05))

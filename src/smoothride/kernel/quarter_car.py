@@ -523,8 +523,10 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
     """Advance ``s`` by ``dt`` with RK4, splitting the step at every valve stop event.
 
     On entry ``k1`` holds the derivative at ``(t, s)``; on return ``s`` and ``mode`` are
-    updated in place and ``k1``, ``o`` hold the derivative and outputs at the new state.
-    Returns the number of events handled.
+    updated in place and ``k1``, ``o`` hold the derivative and outputs at the new state, at
+    the time ``t + dt`` exactly (after a split the sub-steps' times sum to it only to
+    rounding; every sample of every solver is taken at ``t + dt``).  Returns the number of
+    events handled.
     """
     n = s.shape[0]
     remaining = dt
@@ -563,8 +565,7 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
                 k1[i] = ds[i]
             if events >= _MAX_EVENTS_PER_STEP:
                 _clamp_valves(s, mode, p)
-                evaluate(tc + remaining, s, mode, p, rt, rz, k1, o)
-            return events
+            break
         # advance to the event, then change the mode of the valve concerned
         h = theta * remaining
         if h > 0.0:
@@ -578,6 +579,8 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
         apply_stop_event(tc, s, mode, which, p, rt, rz, ds, o)
         evaluate(tc, s, mode, p, rt, rz, k1, o)
         events += 1
+    if events > 0:
+        evaluate(t + dt, s, mode, p, rt, rz, k1, o)
     return events
 
 
@@ -610,7 +613,7 @@ def integrate(s0, p, rt, rz, t0, dt, n_steps, record_every):
         t = t0 + (step - 1) * dt
         event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
         if step % record_every == 0 or step == n_steps:
-            times[k] = t0 + step * dt
+            times[k] = t + dt  # the step's own end time, to the bit (see event_step)
             states[k] = s
             modes[k] = mode
             k += 1
@@ -856,10 +859,10 @@ def _lane_sample(w, l, t):
 
 
 @njit(**_HOT)
-def _lane_metrics(w, t0, step):
-    """Add the end of step ``step`` of every lane to its metrics."""
+def _lane_metrics(w):
+    """Add the end of the step just taken by every lane to its metrics."""
     for l in range(LANES):
-        t = t0 + step * w[_W_H * LANES + l]
+        t = w[_W_T * LANES + l] + w[_W_H * LANES + l]
         _metrics_at(w, _W_MET * LANES + l, LANES, t, w, _W_S * LANES + l, w, _W_O * LANES + l, w, _W_P * LANES + l)
 
 
@@ -937,7 +940,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
                     _lane_get(w, l, s, k1, m)
                     event_step(w[_W_T * LANES + l], s, m, dt[c], params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
                     _lane_put(w, l, s, k1, m, o)
-        _lane_metrics(w, t0, step)
+        _lane_metrics(w)
     for l in range(n_real):
         c = cases[l]
         h = dt[c]
@@ -946,9 +949,10 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
             for i in range(N_OUTPUTS):
                 o[i] = w[(_W_O + i) * LANES + l]
             for step in range(common + 1, n_steps[c] + 1):
-                event_step(t0 + (step - 1) * h, s, m, h, params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
+                t = t0 + (step - 1) * h
+                event_step(t, s, m, h, params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
                 _lane_put(w, l, s, k1, m, o)
-                _lane_sample(w, l, t0 + step * h)
+                _lane_sample(w, l, t + h)
         for i in range(N_METRICS):
             met[c, i] = w[(_W_MET + i) * LANES + l]
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from smoothride.errors import ParameterError, SolverError
 from smoothride.solvers import modes
-from smoothride.solvers.packing import initial_state, pack, rest_state
+from smoothride.solvers.packing import initial_state, pack, pack_many, rest_state
 from smoothride.validation import positive
 
 
@@ -89,9 +89,7 @@ def run_batch(cars, road, duration: float, solver: RK4 | None = None) -> np.ndar
     cars = list(cars)
     if not cars:
         raise ParameterError("run_batch needs at least one case")
-    packed = [pack(car, road) for car in cars]
-    params = np.stack([p for p, _, _ in packed])
-    _, rt, rz = packed[0]
+    params, rt, rz = pack_many(cars, road)
     dts = solver.steps_for(cars, params)
     n_steps = step_counts(duration, dts)
     s0 = np.tile(rest_state(), (len(cars), 1))

@@ -16,7 +16,12 @@ _EMPTY = np.zeros(2)
 
 def damper_params(damper: OrificeDamper | InertialValveDamper, gravity: float = 9.80665) -> np.ndarray:
     """A full parameter vector with only the damper (and valve) entries filled."""
-    p = np.zeros(L.N_PARAMS)
+    return np.array(_damper_row(damper, gravity))
+
+
+def _damper_row(damper: OrificeDamper | InertialValveDamper, gravity: float) -> list[float]:
+    # a list, made an array once: item assignment on a list costs a fraction of numpy's
+    p = [0.0] * L.N_PARAMS
     orifice = damper.orifice if isinstance(damper, InertialValveDamper) else damper
     p[L.P_A] = orifice.piston_area
     p[L.P_AC] = orifice.orifice_area
@@ -41,7 +46,7 @@ def damper_params(damper: OrificeDamper | InertialValveDamper, gravity: float = 
     return p
 
 
-def _pack_valve(p: np.ndarray, base: int, valve: Valve, direction: int, gravity: float) -> None:
+def _pack_valve(p: list[float], base: int, valve: Valve, direction: int, gravity: float) -> None:
     fv_open = valve.flow_coefficient
     fv_shut = fv_open if valve.flow_coefficient_rebound is None else valve.flow_coefficient_rebound
     p[base + L.V_ON] = 1.0
@@ -55,14 +60,15 @@ def _pack_valve(p: np.ndarray, base: int, valve: Valve, direction: int, gravity:
 
 
 def road_params(p: np.ndarray, road: Road) -> tuple[np.ndarray, np.ndarray]:
-    """Write the road into ``p``; return the sample arrays (dummies unless sampled)."""
+    """Write the road into ``p`` (one parameter vector, or rows of them); return the sample
+    arrays (dummies unless sampled)."""
     kind, height, start, rate, phase = road.kernel_params()
     b = L.P_ROAD
-    p[b + L.R_KIND] = kind
-    p[b + L.R_HEIGHT] = height
-    p[b + L.R_T0] = start
-    p[b + L.R_RATE] = rate
-    p[b + L.R_PHASE] = phase
+    p[..., b + L.R_KIND] = kind
+    p[..., b + L.R_HEIGHT] = height
+    p[..., b + L.R_T0] = start
+    p[..., b + L.R_RATE] = rate
+    p[..., b + L.R_PHASE] = phase
     if isinstance(road, SampledProfile):
         return road.times, road.heights
     return _EMPTY, _EMPTY
@@ -75,9 +81,20 @@ def pack(car: QuarterCar, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarra
     return p, rt, rz
 
 
+def pack_many(cars, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(params, road_times, road_heights)`` for many cars on one road, ``params`` one row per car."""
+    p = np.array([_car_row(car) for car in cars]).reshape(-1, L.N_PARAMS)
+    rt, rz = road_params(p, road)
+    return p, rt, rz
+
+
 def car_params(car: QuarterCar) -> np.ndarray:
     """A full parameter vector with the car's entries filled (all but the road's)."""
-    p = damper_params(car.damper, car.gravity)
+    return np.array(_car_row(car))
+
+
+def _car_row(car: QuarterCar) -> list[float]:
+    p = _damper_row(car.damper, car.gravity)
     p[L.P_M1] = car.sprung_mass
     p[L.P_M2] = car.unsprung_mass
     p[L.P_INV_M1] = 1.0 / car.sprung_mass

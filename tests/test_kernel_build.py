@@ -72,3 +72,23 @@ def test_packed_rows_equal_single_packing():
     for row, car in zip(rows, cars, strict=True):
         p, rt1, rz1 = pack(car, road)
         assert np.array_equal(row, p) and np.array_equal(rt, rt1) and np.array_equal(rz, rz1)
+
+
+def test_cached_kernels_of_other_sources_are_dropped(tmp_path, monkeypatch):
+    """A cache compiled from other kernel sources (here: another layout.py) is deleted; one
+    compiled from these stays."""
+    package = tmp_path / "kernel"
+    (package / "__pycache__").mkdir(parents=True)
+    (package / "layout.py").write_text("P_M1 = 0\n")
+    stale = package / "__pycache__" / "quarter_car.evaluate-1.py311.nbi"
+    stale.write_text("old")
+    monkeypatch.setattr(kernel, "__file__", str(package / "__init__.py"))
+    kernel._drop_caches_of_other_sources()
+    assert not stale.exists() and (package / "__pycache__" / "sources.sha256").exists()
+    fresh = package / "__pycache__" / "quarter_car.evaluate-1.py311.nbc"
+    fresh.write_text("new")
+    kernel._drop_caches_of_other_sources()
+    assert fresh.exists()
+    (package / "layout.py").write_text("P_M1 = 1\n")
+    kernel._drop_caches_of_other_sources()
+    assert not fresh.exists()

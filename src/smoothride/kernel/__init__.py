@@ -9,11 +9,20 @@ one bit of any result (no fast-math: every lane does the same IEEE operations ei
 is left alone when the user has set ``NUMBA_CPU_FEATURES`` or ``NUMBA_CPU_NAME`` themselves,
 and ``SMOOTHRIDE_PREFER_512_BIT=0`` turns it off.  It takes effect only if numba has not yet
 compiled anything in the process (then numba's own choice stands).
+
+Cache.  numba's on-disk cache is keyed on each function's own source file, not on what it
+imports: the constants of :mod:`smoothride.kernel.layout`, or the quarter car's functions that
+the rigid-body kernel compiles into itself.  Code compiled before a change of those would read
+its arrays at the old indices, or run the old physics.  Importing this package therefore drops
+the cached kernels next to the sources unless every kernel source is the one they were compiled
+from (a hash of them in ``__pycache__/sources.sha256``).
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
+from pathlib import Path
 
 
 def _prefer_512_bit_vectors() -> None:
@@ -31,4 +40,24 @@ def _prefer_512_bit_vectors() -> None:
         os.environ["NUMBA_CPU_FEATURES"] = features.flatten() + ",-prefer-256-bit"
 
 
+def _drop_caches_of_other_sources() -> None:
+    here = Path(__file__).parent
+    cache = here / "__pycache__"
+    stamp = cache / "sources.sha256"
+    digest = hashlib.sha256(b"".join(f.read_bytes() for f in sorted(here.glob("*.py")))).hexdigest()
+    try:
+        if stamp.read_text() == digest:
+            return
+    except OSError:
+        pass
+    try:
+        for compiled in cache.glob("*.nb[ic]"):
+            compiled.unlink(missing_ok=True)
+        cache.mkdir(exist_ok=True)
+        stamp.write_text(digest)
+    except OSError:  # a read-only install: numba keeps its cache elsewhere, compiled from these files
+        pass
+
+
 _prefer_512_bit_vectors()
+_drop_caches_of_other_sources()

@@ -81,8 +81,9 @@ def simulate(car: QuarterCar, road, duration: float, solver: RK4 | Adaptive | No
         raise ParameterError(f"initial must be an InitialState, got {type(initial).__name__}")
     solver = RK4() if solver is None else solver
     if isinstance(solver, RK4):
-        result = fixed_step.run(car, road, duration, solver, initial)
-        info = {"solver": "rk4", "dt": solver.step_for(car)}
+        dt = solver.step_for(car)
+        result = fixed_step.run(car, road, duration, dt, solver.record_every, initial)
+        info = {"solver": "rk4", "dt": dt}
     elif isinstance(solver, Adaptive):
         result = adaptive.run(car, road, duration, solver, initial)
         info = {"solver": f"adaptive ({solver.method})", "rtol": solver.rtol, "atol": solver.atol}

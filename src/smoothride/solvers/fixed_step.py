@@ -66,13 +66,13 @@ def step_counts(duration: float, dts: np.ndarray) -> np.ndarray:
     return np.maximum(1, np.ceil(n - 1e-9)).astype(np.int64)
 
 
-def run(car, road, duration: float, solver: RK4, initial=None):
-    """Integrate one case; returns ``(times, states, modes, params, rt, rz)``."""
+def run(car, road, duration: float, dt: float, record_every: int = 1, initial=None):
+    """Integrate one case at the step ``dt`` (``RK4.step_for``) [s]; returns
+    ``(times, states, modes, params, rt, rz)``."""
     from smoothride.kernel.quarter_car import integrate
 
-    dt = solver.step_for(car)
     p, rt, rz = pack(car, road)
-    times, states, valve_modes = integrate(initial_state(initial), p, rt, rz, 0.0, dt, step_count(duration, dt), solver.record_every)
+    times, states, valve_modes = integrate(initial_state(initial), p, rt, rz, 0.0, dt, step_count(duration, dt), record_every)
     _check_finite(states, times)
     return times, states, valve_modes, p, rt, rz
 

@@ -1,4 +1,5 @@
-"""How the kernels are compiled: the vector-width choice changes speed, never a result."""
+"""How the kernels are compiled: the vector width changes speed, never a result; the cache
+never serves a kernel compiled from other kernel sources."""
 
 from __future__ import annotations
 
@@ -10,22 +11,30 @@ import sys
 import llvmlite.binding as llvm
 import numpy as np
 import pytest
+from numba.core import caching, config
 
 import smoothride.kernel as kernel
 
+_HAS_AVX512 = bool(llvm.get_host_cpu_features().get("avx512f", False))
+
 _BATCH = """
-import json, sys
+import json, math, sys
 import smoothride as sr
+from numba.core.registry import cpu_target
 from smoothride.presets import thesis_car
 from dataclasses import replace
 cars = [replace(thesis_car(1), sprung_mass=thesis_car(1).sprung_mass * f) for f in (0.9, 1.0, 1.1)] + [thesis_car(3)]
-out = [s.as_dict() for s in sr.simulate_batch(cars, sr.Step(0.0254), 0.3)]
-json.dump({"features": __import__("os").environ.get("NUMBA_CPU_FEATURES", ""), "out": out}, sys.stdout)
+out = [{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in s.as_dict().items()}
+       for s in sr.simulate_batch(cars, sr.Step(0.0254), 0.3)]
+features = cpu_target.target_context.codegen().magic_tuple()[2]  # what the kernels were compiled for
+json.dump({"features": features, "out": out}, sys.stdout)
 """
+
+_USER_CHOICES = ("NUMBA_CPU_FEATURES", "NUMBA_CPU_NAME", "NUMBA_ENABLE_AVX", "SMOOTHRIDE_PREFER_512_BIT")
 
 
 def _run(env_extra: dict[str, str]) -> dict:
-    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CPU_FEATURES", "NUMBA_CPU_NAME")}
+    env = {k: v for k, v in os.environ.items() if k not in _USER_CHOICES}
     env.update(env_extra)
     proc = subprocess.run([sys.executable, "-c", _BATCH], capture_output=True, text=True, env=env, timeout=600,
                           check=True)
@@ -36,29 +45,73 @@ def test_512_bit_vectors_change_no_result():
     wide = _run({})
     narrow = _run({"SMOOTHRIDE_PREFER_512_BIT": "0"})
     assert "prefer-256-bit" not in narrow["features"]
-    if llvm.get_host_cpu_features().get("avx512f", False):
-        assert wide["features"].endswith(",-prefer-256-bit")
+    assert wide["features"].endswith(",-prefer-256-bit") == _HAS_AVX512
     assert wide["out"] == narrow["out"]  # every metric of every case, to the last bit
 
 
 @pytest.mark.parametrize(
-    ("env", "expect_set"),
-    [({}, None), ({"SMOOTHRIDE_PREFER_512_BIT": "0"}, False), ({"NUMBA_CPU_FEATURES": "+sse2"}, False),
-     ({"NUMBA_CPU_NAME": "generic"}, False)],
+    "env",
+    [{}, {"SMOOTHRIDE_PREFER_512_BIT": "0"}, {"SMOOTHRIDE_PREFER_512_BIT": "off"}, {"NUMBA_CPU_FEATURES": "+sse2"},
+     {"NUMBA_CPU_NAME": "generic"}, {"NUMBA_ENABLE_AVX": "0"}],
+    ids=["default", "opt-out", "opt-out-off", "user-features", "user-cpu", "user-avx"],
 )
-def test_vector_width_respects_the_user(monkeypatch, env, expect_set):
-    for name in ("NUMBA_CPU_FEATURES", "NUMBA_CPU_NAME", "SMOOTHRIDE_PREFER_512_BIT"):
+def test_vector_width_respects_the_user(monkeypatch, env):
+    for name in _USER_CHOICES:
         monkeypatch.delenv(name, raising=False)
     for name, value in env.items():
         monkeypatch.setenv(name, value)
+    monkeypatch.setattr(config, "CPU_FEATURES", None)
     kernel._prefer_512_bit_vectors()
-    features = os.environ.get("NUMBA_CPU_FEATURES")
-    if expect_set is None:  # the default: set exactly when the CPU has AVX-512
-        expect_set = bool(llvm.get_host_cpu_features().get("avx512f", False))
-    if expect_set:
-        assert features is not None and features.endswith(",-prefer-256-bit")
+    if not env and _HAS_AVX512:
+        assert config.CPU_FEATURES.endswith(",-prefer-256-bit")
     else:
-        assert features == env.get("NUMBA_CPU_FEATURES")
+        assert config.CPU_FEATURES is None
+    assert "NUMBA_CPU_FEATURES" not in os.environ or env.get("NUMBA_CPU_FEATURES")  # nothing leaks to children
+
+
+def test_features_set_in_code_are_kept(monkeypatch):
+    for name in _USER_CHOICES:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(config, "CPU_FEATURES", "+avx2")
+    kernel._prefer_512_bit_vectors()
+    assert config.CPU_FEATURES == "+avx2"
+
+
+def test_kernel_caches_are_stamped_with_every_kernel_source(tmp_path):
+    """numba checks a cache entry's stamp against its locator's: the kernels' locator is ours,
+    it stamps with the hash of all kernel sources, and it leaves other modules alone."""
+    from smoothride.kernel import quarter_car, vehicle
+
+    for dispatcher in (quarter_car.evaluate, quarter_car.integrate_batch, vehicle.integrate):
+        locator = dispatcher._cache._impl.locator
+        assert isinstance(locator, kernel.KernelSourcesLocator)
+        assert locator.get_source_stamp() == kernel.kernel_sources_hash()
+        numba_own = next(loc for cls in kernel._LOCATORS._locator_classes[1:]
+                         if (loc := cls.from_function(dispatcher.py_func, dispatcher.py_func.__code__.co_filename)))
+        assert locator.get_cache_path() == numba_own.get_cache_path()  # the same directory numba would use
+    outside = tmp_path / "elsewhere.py"
+    outside.write_text("def f():\n    return 1\n")
+    assert kernel.KernelSourcesLocator.from_function(lambda: 1, str(outside)) is None
+
+
+def test_a_stale_entry_is_obsolete_to_numba(tmp_path):
+    """An index written under another stamp is not loaded: numba's IndexDataCacheFile compares
+    the stamp it finds with its locator's, as for an edited source file."""
+    from smoothride.kernel import quarter_car
+
+    locator = quarter_car.evaluate._cache._impl.locator
+
+    class Elsewhere(kernel.KernelSourcesLocator):
+        _stamp = "another layout"
+
+        def get_cache_path(self) -> str:
+            return str(tmp_path)
+
+    old = caching.IndexDataCacheFile(str(tmp_path), "evaluate", Elsewhere(locator._inner).get_source_stamp())
+    old.save("key", "compiled with another layout")
+    assert old.load("key") == "compiled with another layout"
+    fresh = caching.IndexDataCacheFile(str(tmp_path), "evaluate", locator.get_source_stamp())
+    assert fresh.load("key") is None
 
 
 def test_packed_rows_equal_single_packing():
@@ -72,23 +125,3 @@ def test_packed_rows_equal_single_packing():
     for row, car in zip(rows, cars, strict=True):
         p, rt1, rz1 = pack(car, road)
         assert np.array_equal(row, p) and np.array_equal(rt, rt1) and np.array_equal(rz, rz1)
-
-
-def test_cached_kernels_of_other_sources_are_dropped(tmp_path, monkeypatch):
-    """A cache compiled from other kernel sources (here: another layout.py) is deleted; one
-    compiled from these stays."""
-    package = tmp_path / "kernel"
-    (package / "__pycache__").mkdir(parents=True)
-    (package / "layout.py").write_text("P_M1 = 0\n")
-    stale = package / "__pycache__" / "quarter_car.evaluate-1.py311.nbi"
-    stale.write_text("old")
-    monkeypatch.setattr(kernel, "__file__", str(package / "__init__.py"))
-    kernel._drop_caches_of_other_sources()
-    assert not stale.exists() and (package / "__pycache__" / "sources.sha256").exists()
-    fresh = package / "__pycache__" / "quarter_car.evaluate-1.py311.nbc"
-    fresh.write_text("new")
-    kernel._drop_caches_of_other_sources()
-    assert fresh.exists()
-    (package / "layout.py").write_text("P_M1 = 1\n")
-    kernel._drop_caches_of_other_sources()
-    assert not fresh.exists()

@@ -261,7 +261,9 @@ def test_batch_equals_single_runs():
 
 
 @pytest.mark.parametrize("road", [sr.Step(INCH), sr.Ramp(INCH, 15.4 * INCH), sr.SquareBump(INCH, 0.3, 9.0),
-                                  sr.Sine.from_angular(INCH, 25.0)], ids=["step", "ramp", "bump", "sine"])
+                                  sr.Sine.from_angular(INCH, 25.0),
+                                  sr.SampledProfile(np.linspace(0.0, 0.5, 51), INCH * np.sin(np.linspace(0.0, 9.0, 51)))],
+                         ids=["step", "ramp", "bump", "sine", "sampled"])
 def test_batch_equals_single_runs_for_every_damper(road):
     """Every damper of the passivity test, each road kind: in blocks with and without a down
     valve or friction (the batch compiles those away per block), the batch's metrics are the

@@ -3,19 +3,20 @@
 Vector width.  On CPUs with AVX-512, LLVM still prefers 256-bit vectors by default; the batch
 kernel's loops over cases (:data:`smoothride.kernel.quarter_car.LANES` side by side) run about
 1.2-1.3x faster with 512-bit ones (``bench/bench_quarter_car.py``).  Importing this package
-therefore asks numba for them, by setting ``NUMBA_CPU_FEATURES`` to the host's features plus
-``-prefer-256-bit`` before anything is compiled.  It changes only how loops are vectorised, not
-one bit of any result (no fast-math: every lane does the same IEEE operations either way).  It
-is left alone when the user has set ``NUMBA_CPU_FEATURES`` or ``NUMBA_CPU_NAME`` themselves,
-and ``SMOOTHRIDE_PREFER_512_BIT=0`` turns it off.  It takes effect only if numba has not yet
-compiled anything in the process (then numba's own choice stands).
+therefore sets ``numba.config.CPU_FEATURES`` to the host's features plus ``-prefer-256-bit``,
+in this process only (child processes, Dask workers included, decide on their own host).  It
+changes only how loops are vectorised, not one bit of any result (no fast-math: every lane does
+the same IEEE operations either way).  It is left alone when the user chose for numba
+(``NUMBA_CPU_FEATURES``, ``NUMBA_CPU_NAME``, ``NUMBA_ENABLE_AVX``, or ``CPU_FEATURES`` set in
+code), and ``SMOOTHRIDE_PREFER_512_BIT=0`` turns it off.  It takes effect only if numba has not
+compiled anything in the process yet (otherwise numba's choice stands).
 
-Cache.  numba's on-disk cache is keyed on each function's own source file, not on what it
-imports: the constants of :mod:`smoothride.kernel.layout`, or the quarter car's functions that
-the rigid-body kernel compiles into itself.  Code compiled before a change of those would read
-its arrays at the old indices, or run the old physics.  Importing this package therefore drops
-the cached kernels next to the sources unless every kernel source is the one they were compiled
-from (a hash of them in ``__pycache__/sources.sha256``).
+Cache.  numba's on-disk cache checks each function's own source file, not what it imports: the
+indices of :mod:`smoothride.kernel.layout`, or the quarter car's functions that the rigid-body
+kernel compiles into itself.  A kernel compiled before a change of those would read its arrays
+at the old indices.  The kernels' cache entries are therefore stamped with a hash of every
+kernel source (:class:`KernelSourcesLocator`): an entry compiled from other sources, by any
+process and in any cache directory numba uses, is obsolete to numba and compiled again.
 """
 
 from __future__ import annotations
@@ -24,40 +25,67 @@ import hashlib
 import os
 from pathlib import Path
 
+import llvmlite.binding as llvm
+from numba.core import caching, config
+
+_KERNEL_DIR = Path(__file__).resolve().parent
+_OFF = {"0", "false", "no", "off"}
+#: numba's list of cache locators, tried in order (``CacheImpl`` in recent numba, ``_CacheImpl`` before)
+_LOCATORS = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+
 
 def _prefer_512_bit_vectors() -> None:
-    if os.environ.get("SMOOTHRIDE_PREFER_512_BIT", "1") == "0":
+    if os.environ.get("SMOOTHRIDE_PREFER_512_BIT", "1").strip().lower() in _OFF:
         return
-    if "NUMBA_CPU_FEATURES" in os.environ or "NUMBA_CPU_NAME" in os.environ:
+    if any(name in os.environ for name in ("NUMBA_CPU_FEATURES", "NUMBA_CPU_NAME", "NUMBA_ENABLE_AVX")):
         return
-    import llvmlite.binding as llvm
-
+    if config.CPU_FEATURES is not None:
+        return
     try:
         features = llvm.get_host_cpu_features()
     except RuntimeError:  # LLVM cannot read this CPU's features: keep numba's defaults
         return
     if features.get("avx512f", False):
-        os.environ["NUMBA_CPU_FEATURES"] = features.flatten() + ",-prefer-256-bit"
+        config.CPU_FEATURES = features.flatten() + ",-prefer-256-bit"
 
 
-def _drop_caches_of_other_sources() -> None:
-    here = Path(__file__).parent
-    cache = here / "__pycache__"
-    stamp = cache / "sources.sha256"
-    digest = hashlib.sha256(b"".join(f.read_bytes() for f in sorted(here.glob("*.py")))).hexdigest()
-    try:
-        if stamp.read_text() == digest:
-            return
-    except OSError:
-        pass
-    try:
-        for compiled in cache.glob("*.nb[ic]"):
-            compiled.unlink(missing_ok=True)
-        cache.mkdir(exist_ok=True)
-        stamp.write_text(digest)
-    except OSError:  # a read-only install: numba keeps its cache elsewhere, compiled from these files
-        pass
+def kernel_sources_hash() -> str:
+    """SHA-256 of every source file of this package, in name order (the cache stamp)."""
+    return hashlib.sha256(b"".join(f.read_bytes() for f in sorted(_KERNEL_DIR.glob("*.py")))).hexdigest()
+
+
+class KernelSourcesLocator(caching._CacheLocator):
+    """numba's own cache locator for a kernel function, stamped with :func:`kernel_sources_hash`
+    instead of the function's own file (numba recompiles an entry whose stamp differs)."""
+
+    _stamp = kernel_sources_hash()
+
+    def __init__(self, inner: caching._CacheLocator) -> None:
+        self._inner = inner
+
+    def ensure_cache_path(self) -> None:
+        self._inner.ensure_cache_path()
+
+    def get_cache_path(self) -> str:
+        return self._inner.get_cache_path()
+
+    def get_source_stamp(self) -> str:
+        return self._stamp
+
+    def get_disambiguator(self) -> str:
+        return self._inner.get_disambiguator()
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        """A locator for functions defined in this package, ``None`` for any other."""
+        if Path(py_file).resolve().parent != _KERNEL_DIR:
+            return None
+        for other in _LOCATORS._locator_classes:
+            inner = None if other is cls else other.from_function(py_func, py_file)
+            if inner is not None:
+                return cls(inner)
+        return None
 
 
 _prefer_512_bit_vectors()
-_drop_caches_of_other_sources()
+_LOCATORS._locator_classes.insert(0, KernelSourcesLocator)

@@ -525,7 +525,7 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
     On entry ``k1`` holds the derivative at ``(t, s)``; on return ``s`` and ``mode`` are
     updated in place and ``k1``, ``o`` hold the derivative and outputs at the new state, at
     the time ``t + dt`` exactly (after a split the sub-steps' times sum to it only to
-    rounding; every sample of every solver is taken at ``t + dt``).  Returns the number of
+    rounding; every sample of the single and the batch runs is taken at ``t + dt``).  Returns the number of
     events handled.
     """
     n = s.shape[0]

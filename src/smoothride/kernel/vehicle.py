@@ -31,12 +31,12 @@ from smoothride.kernel.layout import (
     P_A,
     P_AC,
     P_G,
+    P_INV_M2,
     P_K,
     P_KT,
     P_LIFT,
     P_M1,
     P_M2,
-    P_INV_M2,
     P_VALVE1,
     V_ON,
     V_RMAX,
@@ -111,7 +111,8 @@ def evaluate(t, s, mode, pb, pc, geo, rt, rz, ds, o, scratch):
         a1, a1_rate = _valve_area(pc, q, 1, P_VALVE1, r1, vr1, m1)
         a2, a2_rate = _valve_area(pc, q, 1, P_VALVE1 + N_VALVE_PARAMS, r2, vr2, m2)
         piston = pc[q + P_A]
-        ratio = piston / (pc[q + P_AC] + a1 + a2)
+        inv_area = 1.0 / (pc[q + P_AC] + a1 + a2)
+        ratio = piston * inv_area
         friction = _friction_shape(v_rel, pc, q, 1)
         f_lin = _damper_linear(v_rel, ratio, pc, q, 1)
         force = _damper_total(f_lin, friction, pc, q, 1)
@@ -144,7 +145,7 @@ def evaluate(t, s, mode, pb, pc, geo, rt, rz, ds, o, scratch):
         h = c * _SCRATCH
         scratch[h] = f_lin
         scratch[h + 1] = ratio
-        scratch[h + 2] = -ratio * ratio / piston * (a1_rate + a2_rate)
+        scratch[h + 2] = -ratio * inv_area * (a1_rate + a2_rate)
         scratch[h + 3] = v_rel
     az = fz / pb[B_MASS]
     ath = mth / pb[B_PITCH] if pb[B_PITCH] > 0.0 else 0.0

@@ -49,14 +49,11 @@ def perturbed_cars(n: int, seed: int = 0):
     return cars
 
 
-def _best_rate(run, n: int, rounds: int) -> tuple[float, list[float], object]:
-    """Best simulations/s of ``rounds`` calls of ``run`` (n simulations each), every rate, last result."""
-    rates, result = [], None
-    for _ in range(rounds):
-        t0 = time.perf_counter()
-        result = run()
-        rates.append(n / (time.perf_counter() - t0))
-    return max(rates), rates, result
+def _timed(run, n: int) -> tuple[float, object]:
+    """Simulations/s of one call of ``run`` (n simulations), and its result."""
+    t0 = time.perf_counter()
+    result = run()
+    return n / (time.perf_counter() - t0), result
 
 
 def main() -> None:
@@ -83,17 +80,21 @@ def main() -> None:
     n_steps = step_counts(args.duration, dts)
     s0 = np.zeros((args.n, N_STATES))
 
-    rows = {"batch": [], "kernel": [], "single": [], "ivp": []}
+    engines = {
+        "batch": (lambda: sr.simulate_batch(cars, road, args.duration), args.n),
+        "kernel": (lambda: integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps), args.n),
+        "single": (lambda: [sr.simulate(c, road, args.duration).summary() for c in subset], len(subset)),
+        "ivp": (lambda: [sr.simulate(c, road, args.duration, ivp).summary() for c in subset], len(subset)),
+    }
+    rates = {name: [] for name in engines}
+    results = {}
     for _ in range(args.rounds):  # interleaved, so that each engine sees the same machine load
-        rows["batch"].append(_best_rate(lambda: sr.simulate_batch(cars, road, args.duration), args.n, 1))
-        rows["kernel"].append(_best_rate(lambda: integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps), args.n, 1))
-        rows["single"].append(_best_rate(lambda: [sr.simulate(c, road, args.duration).summary() for c in subset],
-                                         len(subset), 1))
-        rows["ivp"].append(_best_rate(lambda: [sr.simulate(c, road, args.duration, ivp).summary() for c in subset],
-                                      len(subset), 1))
-    best = {k: max(r[0] for r in v) for k, v in rows.items()}
-    batch, single, loose = rows["batch"][-1][2], rows["single"][-1][2], rows["ivp"][-1][2]
-    per_round = [b[0] / i[0] for b, i in zip(rows["batch"], rows["ivp"], strict=True)]
+        for name, (run, n) in engines.items():
+            rate, results[name] = _timed(run, n)
+            rates[name].append(rate)
+    best = {name: max(r) for name, r in rates.items()}
+    batch, single, loose = results["batch"], results["single"], results["ivp"]
+    per_round = [b / i for b, i in zip(rates["batch"], rates["ivp"], strict=True)]
 
     tight = sr.Adaptive(method="LSODA", rtol=1e-10, atol=1e-13, output_dt=1e-5)
     ref = [sr.simulate(c, road, args.duration, tight).summary() for c in subset]

@@ -99,18 +99,10 @@ def test_a_stale_entry_is_obsolete_to_numba(tmp_path):
     the stamp it finds with its locator's, as for an edited source file."""
     from smoothride.kernel import quarter_car
 
-    locator = quarter_car.evaluate._cache._impl.locator
-
-    class Elsewhere(kernel.KernelSourcesLocator):
-        _stamp = "another layout"
-
-        def get_cache_path(self) -> str:
-            return str(tmp_path)
-
-    old = caching.IndexDataCacheFile(str(tmp_path), "evaluate", Elsewhere(locator._inner).get_source_stamp())
-    old.save("key", "compiled with another layout")
-    assert old.load("key") == "compiled with another layout"
-    fresh = caching.IndexDataCacheFile(str(tmp_path), "evaluate", locator.get_source_stamp())
+    old = caching.IndexDataCacheFile(str(tmp_path), "evaluate", "hash of other kernel sources")
+    old.save("key", "compiled from other kernel sources")
+    assert old.load("key") == "compiled from other kernel sources"
+    fresh = caching.IndexDataCacheFile(str(tmp_path), "evaluate", quarter_car.evaluate._cache._impl.locator.get_source_stamp())
     assert fresh.load("key") is None
 
 

@@ -251,13 +251,9 @@ def test_batch_equals_single_runs():
     cars.append(thesis_car(3))
     road = sr.Step(INCH)
     batch = sr.simulate_batch(cars, road, 0.5)
-    for car, b in zip(cars, batch):
-        single = sr.simulate(car, road, 0.5).summary()
-        for key, value in single.as_dict().items():
-            if isinstance(value, float) and np.isnan(value):
-                assert np.isnan(getattr(b, key))
-            else:
-                assert getattr(b, key) == pytest.approx(value, rel=1e-12, abs=1e-15), key
+    for car, b in zip(cars, batch):  # to the bit
+        for key, value in sr.simulate(car, road, 0.5).summary().as_dict().items():
+            assert getattr(b, key) == value or (np.isnan(value) and np.isnan(getattr(b, key))), key
 
 
 @pytest.mark.parametrize("road", [sr.Step(INCH), sr.Ramp(INCH, 15.4 * INCH), sr.SquareBump(INCH, 0.3, 9.0),
@@ -279,9 +275,7 @@ def test_batch_equals_single_runs_for_every_damper(road):
         for car, b in zip(cars, sr.simulate_batch(cars, road, 0.4), strict=True):
             single = sr.simulate(car, road, 0.4).summary()
             for key, value in single.as_dict().items():
-                same = (np.isnan(value) and np.isnan(getattr(b, key))) if isinstance(value, float) and np.isnan(value) \
-                    else getattr(b, key) == value
-                assert same, (key, getattr(b, key), value)
+                assert getattr(b, key) == value or (np.isnan(value) and np.isnan(getattr(b, key))), key
 
 
 def test_mode_rates_match_the_two_mass_closed_form():

@@ -262,16 +262,17 @@ def test_batch_equals_single_runs():
                          ids=["step", "ramp", "bump", "sine", "sampled"])
 def test_batch_equals_single_runs_for_every_damper(road):
     """Every damper of the passivity test, each road kind: in blocks with and without a down
-    valve or friction (the batch compiles those away per block), the batch's metrics are the
-    single runs' to the last bit."""
+    valve, friction, blow-off or a tire that can lift (the batch compiles away per block what
+    none of its cases has), the batch's metrics are the single runs' to the last bit."""
     from dataclasses import replace
 
-    dampers = list(_dampers().values())
+    dampers = _dampers()
     base = thesis_car(1)
-    with_all = [replace(base, damper=d) for d in dampers]
-    plain = [replace(base, damper=d) for d in dampers if getattr(d, "down_valve", None) is None
-             and getattr(d, "coulomb_friction", 0.0) == 0.0]
-    for cars in (with_all, plain):
+    with_all = [replace(base, damper=d) for d in dampers.values()]
+    one_valve = [replace(base, damper=dampers[name]) for name in dampers if name not in ("double_valve", "coulomb")]
+    bare = [car for car in one_valve if car.damper is not dampers["blowoff"]]
+    lifting = [replace(car, tire_can_lift=True) for car in bare]
+    for cars in (with_all, one_valve, bare, lifting):
         for car, b in zip(cars, sr.simulate_batch(cars, road, 0.4), strict=True):
             single = sr.simulate(car, road, 0.4).summary()
             for key, value in single.as_dict().items():

@@ -77,6 +77,8 @@ from smoothride.kernel.layout import (
     ROAD_STEP,
     S_E,
     S_R1,
+    S_R2,
+    S_VR2,
     S_VX,
     S_VY,
     S_X,
@@ -177,13 +179,9 @@ def _valve_acc(p, pi, n, base, direction, r, vr, wheel_acc, v_rel):
     fv_open = p[pi + (base + V_FVC) * n]
     fv_shut = p[pi + (base + V_FVR) * n]
     fv = fv_open if u > 0.0 else fv_shut
-    return (
-        direction * wheel_acc
-        - p[pi + (base + V_ATH) * n]
-        + fv * u * abs(u)
-        - p[pi + (base + V_CM) * n] * vr
-        - p[pi + (base + V_W2) * n] * r
-    )
+    # the wheel's acceleration is added last: it comes last in the chain of the right-hand side
+    rest = fv * u * abs(u) - p[pi + (base + V_ATH) * n] - p[pi + (base + V_CM) * n] * vr - p[pi + (base + V_W2) * n] * r
+    return direction * wheel_acc + rest
 
 
 @njit(**_HOT)
@@ -206,12 +204,15 @@ def _damper_linear(v_rel, ratio, p, pi, n):
     comp = p[pi + P_COMP * n]
     reb = p[pi + P_REB * n]
     factor = comp if v_rel > 0.0 else reb
-    return factor * (p[pi + P_CV * n] * ratio * v_rel + p[pi + P_CB * n] * ratio * ratio * v_rel * abs(v_rel))
+    return (factor * v_rel) * (ratio * (p[pi + P_CV * n] + p[pi + P_CB * n] * abs(v_rel) * ratio))
 
 
 @njit(**_HOT)
-def _damper_total(f, friction, p, pi, n):
-    """Blow-off and Coulomb friction added to the force ``f`` of :func:`_damper_linear`."""
+def _damper_total(f, friction, p, pi, n, extras=True):
+    """Blow-off and Coulomb friction added to the force ``f`` of :func:`_damper_linear`
+    (``f`` as it is without ``extras``: see :func:`_eval_at`)."""
+    if not extras:
+        return f
     f_blow = p[pi + P_FBO * n]
     bor = p[pi + P_BOR * n]
     fc = p[pi + P_FC * n]
@@ -223,10 +224,11 @@ def _damper_total(f, friction, p, pi, n):
 
 
 @njit(**_HOT)
-def _damper_rate(f_linear, v_rel, rel_acc, ratio, ratio_rate, p, pi, n):
+def _damper_rate(f_linear, v_rel, rel_acc, ratio, ratio_rate, p, pi, n, extras=True):
     """Time derivative of the damper force [N/s] (the damper part of eq. 2.9).
 
-    ``f_linear`` is :func:`_damper_linear` at the same point (it decides blow-off).
+    ``f_linear`` is :func:`_damper_linear` at the same point (it decides blow-off; not
+    looked at without ``extras``: see :func:`_eval_at`).
     """
     compression = v_rel > 0.0 or (v_rel == 0.0 and rel_acc > 0.0)
     comp = p[pi + P_COMP * n]
@@ -238,9 +240,10 @@ def _damper_rate(f_linear, v_rel, rel_acc, ratio, ratio_rate, p, pi, n):
         (cv * ratio + 2.0 * cb * ratio * ratio * av) * rel_acc
         + (cv * v_rel + 2.0 * cb * ratio * v_rel * av) * ratio_rate
     )
-    bor = p[pi + P_BOR * n]
-    if abs(f_linear) > p[pi + P_FBO * n]:
-        rate *= bor
+    if extras:
+        bor = p[pi + P_BOR * n]
+        if abs(f_linear) > p[pi + P_FBO * n]:
+            rate *= bor
     # Coulomb friction adds nothing: its force is piecewise constant, and the jump at each
     # reversal is an impulse of jerk whose regularised height (F_c / v_c x the relative
     # acceleration) would measure only the smoothing velocity, not the ride (see the README)
@@ -279,7 +282,7 @@ def _valve_rhs(p, pi, n, j, r, vr, mode, wheel_acc, v_rel):
 
 
 @njit(**_LANE)
-def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two_valves):
+def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two_valves, extras):
     """The right-hand side: ``ds = f(t, s)``, and with ``full`` the per-sample outputs ``o``.
 
     ``z`` is the road height at ``t`` and ``friction`` :func:`_friction_shape` of the state's
@@ -287,8 +290,15 @@ def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two
     vectorise).  Array entry ``k`` is read at ``offset + k * n`` (see the section comment);
     ``mode`` holds one integer per valve (FREE or at a stop), and a valve at a stop is frozen.
     Without ``full`` only ``ds`` is written.  Without ``two_valves`` the second (down) valve
-    is taken to be absent and not evaluated: the result is the same, bit for bit, as with it
-    when it is absent (the batch kernel passes it as a constant, so the test compiles away).
+    is taken to be absent: it is not evaluated and its two derivative entries are not
+    written.  Without ``extras`` the blow-off valve, the Coulomb friction and the wheel
+    lift-off are taken to be absent.  Either way the result is the same, bit for bit, as with
+    the flag set when the parts are absent (the batch kernel passes both as constants, so the
+    tests compile away).
+
+    The sums are ordered so that the longest chain of dependent operations (valve opening ->
+    orifice ratio -> damper force -> wheel acceleration -> valve acceleration) is short: the
+    batch kernel's speed is set by its latency more than by its operation count.
     """
     x = s[si + S_X * n]
     vx = s[si + S_VX * n]
@@ -305,21 +315,21 @@ def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two
         vr2 = s[si + (S_R1 + 3) * n]
         mode2 = mode[mi + n]
         a2, a2_rate = _valve_area(p, pi, n, P_VALVE1 + N_VALVE_PARAMS, r2, vr2, mode2)
-    inv_area = 1.0 / (p[pi + P_AC * n] + a1 + a2)
-    piston = p[pi + P_A * n]
-    ratio = piston * inv_area
+    area = p[pi + P_AC * n] + a1 + a2 if two_valves else p[pi + P_AC * n] + a1
+    ratio = p[pi + P_A * n] / area
     f_linear = _damper_linear(v_rel, ratio, p, pi, n)
-    force = _damper_total(f_linear, friction, p, pi, n)
+    force = _damper_total(f_linear, friction, p, pi, n, extras)
     k = p[pi + P_K * n]
     tire = p[pi + P_KT * n] * (z - y)
     static_load = (p[pi + P_M1 * n] + p[pi + P_M2 * n]) * p[pi + P_G * n]
-    lift = p[pi + P_LIFT * n]
-    if lift > 0.0 and tire < -static_load:
-        tire = -static_load
+    if extras:
+        lift = p[pi + P_LIFT * n]
+        if lift > 0.0 and tire < -static_load:
+            tire = -static_load
     spring = k * (y - x)
     inv_m1 = p[pi + P_INV_M1 * n]
     ax = (force + spring) * inv_m1
-    ay = (tire - force - spring) * p[pi + P_INV_M2 * n]
+    ay = ((tire - spring) - force) * p[pi + P_INV_M2 * n]
     dr1, dvr1 = _valve_rhs(p, pi, n, 0, r1, vr1, mode1, ay, v_rel)
     dr2, dvr2 = 0.0, 0.0
     if two_valves:
@@ -330,13 +340,14 @@ def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two
     ds[di + S_VY * n] = ay
     ds[di + S_R1 * n] = dr1
     ds[di + (S_R1 + 1) * n] = dvr1
-    ds[di + (S_R1 + 2) * n] = dr2
-    ds[di + (S_R1 + 3) * n] = dvr2
+    if two_valves:
+        ds[di + (S_R1 + 2) * n] = dr2
+        ds[di + (S_R1 + 3) * n] = dvr2
     ds[di + S_E * n] = force * v_rel
     if full:
-        ratio_rate = -ratio * inv_area * (a1_rate + a2_rate)
+        ratio_rate = -ratio * (a1_rate + a2_rate) / area
         rel_acc = ay - ax
-        rate = _damper_rate(f_linear, v_rel, rel_acc, ratio, ratio_rate, p, pi, n)
+        rate = _damper_rate(f_linear, v_rel, rel_acc, ratio, ratio_rate, p, pi, n, extras)
         o[oi + O_ACC_BODY * n] = ax
         o[oi + O_ACC_WHEEL * n] = ay
         o[oi + O_JERK * n] = (k * v_rel + rate) * inv_m1
@@ -354,7 +365,7 @@ def evaluate(t, s, mode, p, rt, rz, ds, o):
     """
     z = _road_at(t, p, 0, 1, rt, rz)
     friction = _friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
-    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, True, True)
+    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, True, True, True)
 
 
 @njit(**_HOT)
@@ -362,7 +373,7 @@ def _derivative(t, s, mode, p, rt, rz, ds):
     """Right-hand side only (RK4's inner stages): :func:`evaluate` without the outputs."""
     z = _road_at(t, p, 0, 1, rt, rz)
     friction = _friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
-    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, ds, 0, False, True)
+    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, ds, 0, False, True, True)
 
 
 @njit(**_HOT)
@@ -758,8 +769,15 @@ _W_ROWS = _W_MODE + N_VALVES
 # emit for loops of so few iterations.
 
 
+@njit(**_LANE)
+def _row_moves(i, two_valves):
+    """Whether state row ``i`` can change in a block: the down valve's two rows only with
+    ``two_valves`` (without a down valve their derivative is zero, so they are not updated)."""
+    return two_valves or i < S_R2 or i > S_VR2
+
+
 @njit(**_HOT)
-def _lane_stage(w, src, k, a, frictional, zrow, dst, full, two_valves):
+def _lane_stage(w, src, k, a, frictional, zrow, dst, full, two_valves, extras):
     """One RK4 stage for all lanes: ``tmp = src + a h k``, then ``dst = f(tmp)``.
 
     With ``full`` the outputs go to the output rows too.  ``frictional`` says whether a lane
@@ -768,7 +786,8 @@ def _lane_stage(w, src, k, a, frictional, zrow, dst, full, two_valves):
     for l in range(LANES):
         ah = a * w[_W_H * LANES + l]
         for i in range(N_STATES):
-            w[(_W_TMP + i) * LANES + l] = w[(src + i) * LANES + l] + ah * w[(k + i) * LANES + l]
+            if _row_moves(i, two_valves):
+                w[(_W_TMP + i) * LANES + l] = w[(src + i) * LANES + l] + ah * w[(k + i) * LANES + l]
     if frictional:
         for l in range(LANES):
             v_rel = w[(_W_TMP + S_VY) * LANES + l] - w[(_W_TMP + S_VX) * LANES + l]
@@ -776,7 +795,7 @@ def _lane_stage(w, src, k, a, frictional, zrow, dst, full, two_valves):
     for l in range(LANES):
         _eval_at(
             0.0, w[zrow * LANES + l], w[_W_FR * LANES + l], w, _W_TMP * LANES + l, w, _W_MODE * LANES + l, w, _W_P * LANES + l, LANES,
-            w, dst * LANES + l, w, _W_O * LANES + l, full, two_valves,
+            w, dst * LANES + l, w, _W_O * LANES + l, full, two_valves, extras,
         )
 
 
@@ -794,12 +813,14 @@ def _lane_roads(w, kind):
 
 
 @njit(**_HOT)
-def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves):
+def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras):
     """One RK4 step of every lane with its valve modes held; flags the lanes with an event.
 
     The step is computed exactly as :func:`rk4_step` does it; a lane without an event takes
     it (state and first-same-as-last derivative), a lane with one keeps its start state and
     is flagged in row ``_W_EV`` to be redone by :func:`event_step`.  Returns the flag count.
+    ``two_valves`` and ``extras`` are as in :func:`_eval_at` and must hold for every lane;
+    ``frictional`` says whether any lane has friction (only with ``extras``).
     """
     # the road kind as a constant in each call, so that each loop computes only its own road
     if piecewise and road_kind == ROAD_STEP:
@@ -815,18 +836,19 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves):
             w[_W_ZH * LANES + l] = _road_at(t + 0.5 * h, w, _W_P * LANES + l, LANES, rt, rz)
             w[_W_ZE * LANES + l] = _road_at(t + h, w, _W_P * LANES + l, LANES, rt, rz)
     # the stages of rk4_step: tmp = s + 0.5 h k1, s + 0.5 h k2, s + h k3
-    _lane_stage(w, _W_S, _W_K1, 0.5, frictional, _W_ZH, _W_K2, False, two_valves)
-    _lane_stage(w, _W_S, _W_K2, 0.5, frictional, _W_ZH, _W_K3, False, two_valves)
-    _lane_stage(w, _W_S, _W_K3, 1.0, frictional, _W_ZE, _W_K4, False, two_valves)
+    _lane_stage(w, _W_S, _W_K1, 0.5, frictional, _W_ZH, _W_K2, False, two_valves, extras)
+    _lane_stage(w, _W_S, _W_K2, 0.5, frictional, _W_ZH, _W_K3, False, two_valves, extras)
+    _lane_stage(w, _W_S, _W_K3, 1.0, frictional, _W_ZE, _W_K4, False, two_valves, extras)
     for l in range(LANES):
         h6 = w[_W_H * LANES + l] / 6.0
         for i in range(N_STATES):
-            w[(_W_OUT + i) * LANES + l] = w[(_W_S + i) * LANES + l] + h6 * (
-                w[(_W_K1 + i) * LANES + l]
-                + 2.0 * w[(_W_K2 + i) * LANES + l]
-                + 2.0 * w[(_W_K3 + i) * LANES + l]
-                + w[(_W_K4 + i) * LANES + l]
-            )
+            if _row_moves(i, two_valves):
+                w[(_W_OUT + i) * LANES + l] = w[(_W_S + i) * LANES + l] + h6 * (
+                    w[(_W_K1 + i) * LANES + l]
+                    + 2.0 * w[(_W_K2 + i) * LANES + l]
+                    + 2.0 * w[(_W_K3 + i) * LANES + l]
+                    + w[(_W_K4 + i) * LANES + l]
+                )
     if frictional:
         for l in range(LANES):
             v_rel = w[(_W_OUT + S_VY) * LANES + l] - w[(_W_OUT + S_VX) * LANES + l]
@@ -834,17 +856,18 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves):
     for l in range(LANES):
         _eval_at(
             0.0, w[_W_ZE * LANES + l], w[_W_FR * LANES + l], w, _W_OUT * LANES + l, w, _W_MODE * LANES + l,
-            w, _W_P * LANES + l, LANES, w, _W_DS * LANES + l, w, _W_O * LANES + l, True, two_valves,
+            w, _W_P * LANES + l, LANES, w, _W_DS * LANES + l, w, _W_O * LANES + l, True, two_valves, extras,
         )
         event = _has_event(
             w, _W_O * LANES + l, w, _W_OUT * LANES + l, w, _W_MODE * LANES + l, w, _W_P * LANES + l, LANES, two_valves
         )
         w[_W_EV * LANES + l] = 1.0 if event else 0.0
         for i in range(N_STATES):
-            s_old, k_old = w[(_W_S + i) * LANES + l], w[(_W_K1 + i) * LANES + l]
-            s_new, k_new = w[(_W_OUT + i) * LANES + l], w[(_W_DS + i) * LANES + l]
-            w[(_W_S + i) * LANES + l] = s_old if event else s_new
-            w[(_W_K1 + i) * LANES + l] = k_old if event else k_new
+            if _row_moves(i, two_valves):
+                s_old, k_old = w[(_W_S + i) * LANES + l], w[(_W_K1 + i) * LANES + l]
+                s_new, k_new = w[(_W_OUT + i) * LANES + l], w[(_W_DS + i) * LANES + l]
+                w[(_W_S + i) * LANES + l] = s_old if event else s_new
+                w[(_W_K1 + i) * LANES + l] = k_old if event else k_new
     n_events = 0
     for l in range(LANES):
         if w[_W_EV * LANES + l] != 0.0:
@@ -905,6 +928,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
     m = np.empty(N_VALVES, dtype=np.int64)
     frictional = False
     two_valves = False
+    extras = False
     piecewise = True
     road_kind = int(params[cases[0], P_ROAD + R_KIND])
     common = n_steps[cases[0]]
@@ -915,6 +939,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
             w[(_W_P + k) * LANES + l] = p[k]
         frictional = frictional or p[P_FC] > 0.0
         two_valves = two_valves or p[P_VALVE2 + V_ON] > 0.0
+        extras = extras or p[P_FC] > 0.0 or p[P_LIFT] > 0.0 or p[P_FBO] < np.inf
         kind = int(p[P_ROAD + R_KIND])
         piecewise = piecewise and kind == road_kind and (kind == ROAD_STEP or kind == ROAD_RAMP or kind == ROAD_BUMP)
         common = min(common, n_steps[c])
@@ -928,11 +953,13 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
     for step in range(1, common + 1):
         for l in range(LANES):
             w[_W_T * LANES + l] = t0 + (step - 1) * w[_W_H * LANES + l]
-        # two_valves as a constant in each call, so that each compiled step has only its valves
+        # the flags as constants in each call, so that each compiled step has only its parts
         if two_valves:
-            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, True)
+            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True)
+        elif extras:
+            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, False, True)
         else:
-            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, False)
+            n_events = _lane_step(w, rt, rz, False, piecewise, road_kind, False, False)
         if n_events > 0:
             for l in range(LANES):
                 if w[_W_EV * LANES + l] != 0.0:

@@ -110,9 +110,8 @@ def evaluate(t, s, mode, pb, pc, geo, rt, rz, ds, o, scratch):
         v_rel = vy - du
         a1, a1_rate = _valve_area(pc, q, 1, P_VALVE1, r1, vr1, m1)
         a2, a2_rate = _valve_area(pc, q, 1, P_VALVE1 + N_VALVE_PARAMS, r2, vr2, m2)
-        piston = pc[q + P_A]
-        inv_area = 1.0 / (pc[q + P_AC] + a1 + a2)
-        ratio = piston * inv_area
+        area = pc[q + P_AC] + a1 + a2
+        ratio = pc[q + P_A] / area
         friction = _friction_shape(v_rel, pc, q, 1)
         f_lin = _damper_linear(v_rel, ratio, pc, q, 1)
         force = _damper_total(f_lin, friction, pc, q, 1)
@@ -145,7 +144,7 @@ def evaluate(t, s, mode, pb, pc, geo, rt, rz, ds, o, scratch):
         h = c * _SCRATCH
         scratch[h] = f_lin
         scratch[h + 1] = ratio
-        scratch[h + 2] = -ratio * inv_area * (a1_rate + a2_rate)
+        scratch[h + 2] = -ratio * (a1_rate + a2_rate) / area
         scratch[h + 3] = v_rel
     az = fz / pb[B_MASS]
     ath = mth / pb[B_PITCH] if pb[B_PITCH] > 0.0 else 0.0

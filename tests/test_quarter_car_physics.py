@@ -8,6 +8,7 @@ from scipy.linalg import expm
 
 import smoothride as sr
 from smoothride import InertialValveDamper, OrificeDamper, Valve
+from smoothride.kernel import layout as L
 from smoothride.presets import thesis_car, thesis_shock
 from tests.conftest import INCH, undamped
 
@@ -359,3 +360,34 @@ def test_coulomb_friction_jump_is_left_out_of_jerk():
         d = replace(base, coulomb_friction=4.45, friction_velocity=vc)
         jerks.append(sr.simulate(thesis_car(2).with_damper(d), sr.Step(INCH), 0.6, sr.RK4(dt=2e-5)).summary().min_jerk)
     assert jerks[0] == pytest.approx(jerks[1], rel=0.05)
+
+
+def test_mode_rates_agree_with_the_state_matrix_eigenvalues():
+    """The step rule's root finder (Aberth's method on the characteristic quartic) against
+    LAPACK's eigenvalues of the 4 x 4 state matrix, over masses, rates and damping spanning
+    three to six decades, undamped and overdamped cases included.  The largest |lambda| (the
+    step rule's) agrees to rounding; the smallest to 1e-7, the accuracy either method has
+    where two roots nearly coincide (a root of multiplicity two moves by sqrt(eps))."""
+    from smoothride.solvers import modes
+
+    rng = np.random.default_rng(7)
+    n = 20_000
+    m1, m2 = 10 ** rng.uniform(1, 3.5, n), 10 ** rng.uniform(0, 2.5, n)
+    k, kt = 10 ** rng.uniform(3, 6, n), 10 ** rng.uniform(4, 7, n)
+    c = np.where(rng.random(n) < 0.2, 0.0, 10 ** rng.uniform(0, 6, n))
+    coef = modes._characteristic(m1, m2, k, kt, c)
+    out = np.empty((n, 2))
+    ok = modes._quartic_moduli(coef, out)
+    lam = np.abs(np.linalg.eigvals(modes._system_matrices(m1, m2, k, kt, c)))
+    assert 0 < np.count_nonzero(~ok) < n // 1000  # near-double roots: this sample holds one
+    np.testing.assert_allclose(out[ok, 1], lam[ok].max(axis=1), rtol=1e-13)
+    np.testing.assert_allclose(out[ok, 0], lam[ok].min(axis=1), rtol=1e-7)
+    # through mode_rates, the cases Aberth's method leaves go to LAPACK
+    params = np.zeros((n, L.N_PARAMS))
+    params[:, L.P_M1], params[:, L.P_M2], params[:, L.P_K], params[:, L.P_KT] = m1, m2, k, kt
+    params[:, L.P_A], params[:, L.P_AC], params[:, L.P_CV] = 1.0, 1.0, c
+    params[:, L.P_COMP], params[:, L.P_REB] = 1.0, 1.0
+    rates = modes.mode_rates(params)
+    np.testing.assert_allclose(rates[:, 1], lam.max(axis=1), rtol=1e-13)
+    np.testing.assert_allclose(rates[:, 0], lam.min(axis=1), rtol=1e-7)
+    assert np.array_equal(rates[~ok, :2], np.c_[lam[~ok].min(axis=1), lam[~ok].max(axis=1)])

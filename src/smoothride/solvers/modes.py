@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from smoothride.errors import StepTooLargeError
 from smoothride.kernel import layout as L
@@ -45,6 +46,83 @@ def _system_matrices(m1, m2, k, kt, c) -> np.ndarray:
     return a
 
 
+def _characteristic(m1, m2, k, kt, c) -> np.ndarray:
+    """Coefficients ``(a3, a2, a1, a0)`` of the monic characteristic polynomial of the
+    linearised car, det(lambda^2 M + lambda C + K) / (m1 m2), shape ``(n, 4)``::
+
+        lambda^4 + c (m1 + m2) / (m1 m2) lambda^3 + ((k + Kt) / m2 + k / m1) lambda^2
+                 + c Kt / (m1 m2) lambda + k Kt / (m1 m2)
+    """
+    mm = m1 * m2
+    return np.stack([c * (m1 + m2) / mm, (k + kt) / m2 + k / m1, c * kt / mm, k * kt / mm], axis=-1)
+
+
+#: Aberth iterations before a case is handed to LAPACK (about 10 suffice for simple roots)
+_ABERTH_ITERATIONS = 80
+
+
+@njit(cache=True, error_model="numpy")
+def _quartic_moduli(coef, out):
+    """|lambda| of the smallest and the largest root of each monic quartic, by Aberth's method.
+
+    ``coef`` is ``(n, 4)`` (``a3, a2, a1, a0``), ``out`` ``(n, 2)`` or wider (columns 0, 1
+    written).  Returns a flag per case, True where the iteration converged (every root's last
+    correction below 1e-15 of its modulus); the other cases are left to the caller.  The start
+    is four points on the circle |lambda| = a0^(1/4), off the axes.  Complex numbers are kept
+    as pairs of floats: numba's complex division is several times slower.
+    """
+    n = coef.shape[0]
+    ok = np.zeros(n, dtype=np.bool_)
+    re = np.empty(4)
+    im = np.empty(4)
+    for case in range(n):
+        a3, a2, a1, a0 = coef[case, 0], coef[case, 1], coef[case, 2], coef[case, 3]
+        radius = a0**0.25
+        for i in range(4):
+            re[i] = radius * math.cos(0.4 + 0.5 * math.pi * i)
+            im[i] = radius * math.sin(0.4 + 0.5 * math.pi * i)
+        for _ in range(_ABERTH_ITERATIONS):
+            largest = 0.0
+            for i in range(4):
+                x, y = re[i], im[i]
+                # p(z) and p'(z) by Horner's rule
+                pr, pi_ = x + a3, y
+                dr, di = 4.0 * x + 3.0 * a3, 4.0 * y
+                pr, pi_ = pr * x - pi_ * y + a2, pr * y + pi_ * x
+                dr, di = dr * x - di * y + 2.0 * a2, dr * y + di * x
+                pr, pi_ = pr * x - pi_ * y + a1, pr * y + pi_ * x
+                dr, di = dr * x - di * y + a1, dr * y + di * x
+                pr, pi_ = pr * x - pi_ * y + a0, pr * y + pi_ * x
+                d2 = dr * dr + di * di
+                if pr == 0.0 and pi_ == 0.0 or d2 == 0.0:
+                    continue
+                # Newton's correction w = p / p' and the repulsion s = sum 1 / (z - z_j)
+                wr, wi = (pr * dr + pi_ * di) / d2, (pi_ * dr - pr * di) / d2
+                sr, si = 0.0, 0.0
+                for j in range(4):
+                    if j != i:
+                        ur, ui = x - re[j], y - im[j]
+                        u2 = ur * ur + ui * ui
+                        sr, si = sr + ur / u2, si - ui / u2
+                # Aberth's step w / (1 - w s)
+                qr, qi = 1.0 - (wr * sr - wi * si), -(wr * si + wi * sr)
+                q2 = qr * qr + qi * qi
+                stepr, stepi = (wr * qr + wi * qi) / q2, (wi * qr - wr * qi) / q2
+                re[i], im[i] = x - stepr, y - stepi
+                size = re[i] * re[i] + im[i] * im[i]
+                largest = max(largest, (stepr * stepr + stepi * stepi) / size)
+            if largest < 1e-30:
+                ok[case] = True
+                break
+        if ok[case]:
+            lo, hi = math.inf, 0.0
+            for i in range(4):
+                size = math.hypot(re[i], im[i])
+                lo, hi = min(lo, size), max(hi, size)
+            out[case, 0], out[case, 1] = lo, hi
+    return ok
+
+
 def mode_rates(params: np.ndarray) -> np.ndarray:
     """|lambda| of each case's modes [rad/s], shape ``(n, 4)``: body, wheel hop, valve, down valve.
 
@@ -57,9 +135,15 @@ def mode_rates(params: np.ndarray) -> np.ndarray:
     fc, vc = p[:, L.P_FC], p[:, L.P_VC]
     friction = np.divide(fc, vc, out=np.zeros_like(fc), where=fc > 0.0)
     c = p[:, L.P_CV] * (p[:, L.P_A] / p[:, L.P_AC]) * np.maximum(p[:, L.P_COMP], p[:, L.P_REB]) + friction
-    lam = np.abs(np.linalg.eigvals(_system_matrices(p[:, L.P_M1], p[:, L.P_M2], p[:, L.P_K], p[:, L.P_KT], c)))
+    car = (p[:, L.P_M1], p[:, L.P_M2], p[:, L.P_K], p[:, L.P_KT], c)
     rates = np.empty((p.shape[0], 4))
-    rates[:, 0], rates[:, 1] = lam.min(axis=1), lam.max(axis=1)
+    # the roots of the characteristic quartic (~0.3 us a case); LAPACK's eigenvalues of the
+    # state matrix (~6 us) for the rare case where they do not converge (near-double roots)
+    ok = _quartic_moduli(_characteristic(*car), rates)
+    if not np.all(ok):
+        slow = ~ok
+        lam = np.abs(np.linalg.eigvals(_system_matrices(*(np.asarray(v)[slow] for v in car))))
+        rates[slow, 0], rates[slow, 1] = lam.min(axis=1), lam.max(axis=1)
     for col, base in ((2, L.P_VALVE1), (3, L.P_VALVE2)):
         on = p[:, base + L.V_ON] > 0.0
         rates[:, col] = np.where(on, np.sqrt(np.where(on, p[:, base + L.V_W2], 0.0)), 0.0)

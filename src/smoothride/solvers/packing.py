@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -83,7 +84,9 @@ def pack(car: QuarterCar, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarra
 
 def pack_many(cars, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(params, road_times, road_heights)`` for many cars on one road, ``params`` one row per car."""
-    p = np.array([_car_row(car) for car in cars]).reshape(-1, L.N_PARAMS)
+    rows = [_car_row(car) for car in cars]
+    # one flat iterator: half the time of np.array on the list of rows
+    p = np.fromiter(itertools.chain.from_iterable(rows), float, count=len(rows) * L.N_PARAMS).reshape(-1, L.N_PARAMS)
     rt, rz = road_params(p, road)
     return p, rt, rz
 

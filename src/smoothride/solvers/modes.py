@@ -67,9 +67,10 @@ def _quartic_moduli(coef, out):
 
     ``coef`` is ``(n, 4)`` (``a3, a2, a1, a0``), ``out`` ``(n, 2)`` or wider (columns 0, 1
     written).  Returns a flag per case, True where the iteration converged (every root's last
-    correction below 1e-15 of its modulus); the other cases are left to the caller.  The start
-    is four points on the circle |lambda| = a0^(1/4), off the axes.  Complex numbers are kept
-    as pairs of floats: numba's complex division is several times slower.
+    correction below 1e-15 of its modulus, and every root finite); the other cases are left to
+    the caller.  The start is four points on the circle |lambda| = a0^(1/4), off the axes.
+    Complex numbers are kept as pairs of floats: numba's complex division is several times
+    slower.
     """
     n = coef.shape[0]
     ok = np.zeros(n, dtype=np.bool_)
@@ -120,6 +121,8 @@ def _quartic_moduli(coef, out):
                 size = math.hypot(re[i], im[i])
                 lo, hi = min(lo, size), max(hi, size)
             out[case, 0], out[case, 1] = lo, hi
+            # a NaN step compares false and can pass for convergence: such cases go to LAPACK
+            ok[case] = math.isfinite(lo) and math.isfinite(hi)
     return ok
 
 

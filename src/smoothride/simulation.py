@@ -19,8 +19,17 @@ _ROADS = (Step, Ramp, Sine, SquareBump, SampledProfile)
 
 
 def _check(car, road, duration) -> float:
+    _check_car(car)
+    return _check_run(road, duration)
+
+
+def _check_car(car) -> None:
     if not isinstance(car, QuarterCar):
         raise ParameterError(f"car must be a QuarterCar, got {type(car).__name__}")
+
+
+def _check_run(road, duration) -> float:
+    """The road's type and the duration (positive, finite) [s], checked."""
     if not isinstance(road, _ROADS):
         raise ParameterError(f"road must be one of {', '.join(r.__name__ for r in _ROADS)}, got {type(road).__name__}")
     return positive("duration", duration, "s")
@@ -99,8 +108,9 @@ def simulate_batch(cars, road, duration: float, solver: RK4 | None = None) -> li
     ``record_every=1``.
     """
     cars = list(cars)
+    duration = _check_run(road, duration)
     for car in cars:
-        _check(car, road, duration)
+        _check_car(car)
     met = fixed_step.run_batch(cars, road, duration, solver)
     travel = np.array([_valve_travel(car) for car in cars], dtype=float)  # None -> NaN
     return Summary.many_from_metrics(met, road.final_height, travel)

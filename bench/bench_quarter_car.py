@@ -4,9 +4,10 @@ Prints simulations per second for the batch kernel (all cores; through ``simulat
 its kernel alone), the single-run kernel and scipy's solve_ivp (LSODA, rtol 1e-6) on a subset,
 their ratios measured in this run, and the peak-jerk agreement with a tight-tolerance adaptive
 solution.  The engines run in interleaved rounds and the best of each is reported, as the speed
-of a shared machine drifts by up to 2x within a minute.
+of a shared machine drifts by up to 2x within a minute; so is the batch / solve_ivp ratio of
+every round and their median (each round's two engines see about the same machine).
 
-    python bench/bench_quarter_car.py [--n 10000] [--ivp 20] [--duration 1.0] [--rounds 3]
+    python bench/bench_quarter_car.py [--n 10000] [--ivp 20] [--duration 1.0] [--rounds 5]
 """
 
 from __future__ import annotations
@@ -61,7 +62,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=10_000, help="batch size")
     ap.add_argument("--ivp", type=int, default=20, help="cases run through solve_ivp and the single-run kernel")
     ap.add_argument("--duration", type=float, default=1.0, help="simulated time [s]")
-    ap.add_argument("--rounds", type=int, default=3,
+    ap.add_argument("--rounds", type=int, default=5,
                     help="interleaved rounds (batch, single, solve_ivp); the best of each is reported")
     args = ap.parse_args()
     road = sr.Step(INCH)
@@ -108,8 +109,8 @@ def main() -> None:
     print(f"single-run kernel (simulate)     : {best['single']:10.1f} simulations/s   "
           f"(batch / single = {best['batch'] / best['single']:.1f}x)")
     print(f"solve_ivp LSODA rtol 1e-6        : {best['ivp']:10.2f} simulations/s   "
-          f"(batch / solve_ivp = {best['batch'] / best['ivp']:.0f}x; per round "
-          f"{', '.join(f'{r:.0f}x' for r in per_round)})")
+          f"(batch / solve_ivp: best / best {best['batch'] / best['ivp']:.0f}x, median of rounds "
+          f"{np.median(per_round):.0f}x; per round {', '.join(f'{r:.0f}x' for r in per_round)})")
     print(f"peak jerk vs tight adaptive (rtol 1e-10), worst of {len(subset)}: batch {err_batch:.3%}, "
           f"solve_ivp rtol 1e-6 {err_ivp:.3%}")
     assert all(abs(s.max_jerk - b.max_jerk) <= 1e-9 * abs(b.max_jerk) for s, b in zip(single, batch))

@@ -270,8 +270,8 @@ def test_batch_equals_single_runs_for_every_damper(road):
     dampers = _dampers()
     base = thesis_car(1)
     with_all = [replace(base, damper=d) for d in dampers.values()]
-    one_valve = [replace(base, damper=dampers[name]) for name in dampers if name not in ("double_valve", "coulomb")]
-    bare = [car for car in one_valve if car.damper is not dampers["blowoff"]]
+    one_valve = [replace(base, damper=dampers[name]) for name in dampers if name != "double_valve"]
+    bare = [car for car in one_valve if car.damper not in (dampers["blowoff"], dampers["coulomb"])]
     lifting = [replace(car, tire_can_lift=True) for car in bare]
     for cars in (with_all, one_valve, bare, lifting):
         for car, b in zip(cars, sr.simulate_batch(cars, road, 0.4), strict=True):
@@ -367,7 +367,9 @@ def test_mode_rates_agree_with_the_state_matrix_eigenvalues():
     LAPACK's eigenvalues of the 4 x 4 state matrix, over masses, rates and damping spanning
     three to six decades, undamped and overdamped cases included.  The largest |lambda| (the
     step rule's) agrees to rounding; the smallest to 1e-7, the accuracy either method has
-    where two roots nearly coincide (a root of multiplicity two moves by sqrt(eps))."""
+    where two roots nearly coincide (a root of multiplicity two moves by sqrt(eps)).  Cases the
+    iteration cannot settle go to LAPACK: here the last two, whose k Kt / (m1 m2) underflows
+    to 0 and whose k / m1 overflows the start."""
     from smoothride.solvers import modes
 
     rng = np.random.default_rng(7)
@@ -375,11 +377,14 @@ def test_mode_rates_agree_with_the_state_matrix_eigenvalues():
     m1, m2 = 10 ** rng.uniform(1, 3.5, n), 10 ** rng.uniform(0, 2.5, n)
     k, kt = 10 ** rng.uniform(3, 6, n), 10 ** rng.uniform(4, 7, n)
     c = np.where(rng.random(n) < 0.2, 0.0, 10 ** rng.uniform(0, 6, n))
+    m1, m2, k, kt, c = (np.append(v, extra) for v, extra in
+                        ((m1, [300.0, 1e-300]), (m2, [30.0, 30.0]), (k, [1e-160, 2e4]), (kt, [1e-160, 2e5]), (c, [1e3, 1e3])))
+    n += 2
     coef = modes._characteristic(m1, m2, k, kt, c)
     out = np.empty((n, 2))
     ok = modes._quartic_moduli(coef, out)
     lam = np.abs(np.linalg.eigvals(modes._system_matrices(m1, m2, k, kt, c)))
-    assert 0 < np.count_nonzero(~ok) < n // 1000  # near-double roots: this sample holds one
+    assert not ok[-2] and not ok[-1] and np.count_nonzero(~ok) < n // 1000
     np.testing.assert_allclose(out[ok, 1], lam[ok].max(axis=1), rtol=1e-13)
     np.testing.assert_allclose(out[ok, 0], lam[ok].min(axis=1), rtol=1e-7)
     # through mode_rates, the cases Aberth's method leaves go to LAPACK

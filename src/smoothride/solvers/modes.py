@@ -66,11 +66,11 @@ def _quartic_moduli(coef, out):
     """|lambda| of the smallest and the largest root of each monic quartic, by Aberth's method.
 
     ``coef`` is ``(n, 4)`` (``a3, a2, a1, a0``), ``out`` ``(n, 2)`` or wider (columns 0, 1
-    written).  Returns a flag per case, True where the iteration converged (every root's last
-    correction below 1e-15 of its modulus, and every root finite); the other cases are left to
-    the caller.  The start is four points on the circle |lambda| = a0^(1/4), off the axes.
-    Complex numbers are kept as pairs of floats: numba's complex division is several times
-    slower.
+    written).  Returns a flag per case, True where the iteration converged: every correction
+    finite, every root's last one below 1e-15 of its modulus.  The other cases (a0 not
+    positive and finite, a zero derivative, overflow, near-double roots) are left to the caller.
+    The start is four points on the circle |lambda| = a0^(1/4), off the axes.  Complex numbers
+    are kept as pairs of floats: numba's complex division is several times slower.
     """
     n = coef.shape[0]
     ok = np.zeros(n, dtype=np.bool_)
@@ -78,12 +78,15 @@ def _quartic_moduli(coef, out):
     im = np.empty(4)
     for case in range(n):
         a3, a2, a1, a0 = coef[case, 0], coef[case, 1], coef[case, 2], coef[case, 3]
+        if not (a0 > 0.0 and math.isfinite(a0 + a1 + a2 + a3)):
+            continue  # no start circle (a0 underflowed), or no polynomial at all
         radius = a0**0.25
         for i in range(4):
             re[i] = radius * math.cos(0.4 + 0.5 * math.pi * i)
             im[i] = radius * math.sin(0.4 + 0.5 * math.pi * i)
         for _ in range(_ABERTH_ITERATIONS):
             largest = 0.0
+            finite = True
             for i in range(4):
                 x, y = re[i], im[i]
                 # p(z) and p'(z) by Horner's rule
@@ -94,9 +97,7 @@ def _quartic_moduli(coef, out):
                 pr, pi_ = pr * x - pi_ * y + a1, pr * y + pi_ * x
                 dr, di = dr * x - di * y + a1, dr * y + di * x
                 pr, pi_ = pr * x - pi_ * y + a0, pr * y + pi_ * x
-                d2 = dr * dr + di * di
-                if pr == 0.0 and pi_ == 0.0 or d2 == 0.0:
-                    continue
+                d2 = dr * dr + di * di  # zero: the correction below is not finite, caught there
                 # Newton's correction w = p / p' and the repulsion s = sum 1 / (z - z_j)
                 wr, wi = (pr * dr + pi_ * di) / d2, (pi_ * dr - pr * di) / d2
                 sr, si = 0.0, 0.0
@@ -110,8 +111,12 @@ def _quartic_moduli(coef, out):
                 q2 = qr * qr + qi * qi
                 stepr, stepi = (wr * qr + wi * qi) / q2, (wi * qr - wr * qi) / q2
                 re[i], im[i] = x - stepr, y - stepi
-                size = re[i] * re[i] + im[i] * im[i]
-                largest = max(largest, (stepr * stepr + stepi * stepi) / size)
+                relative = (stepr * stepr + stepi * stepi) / (re[i] * re[i] + im[i] * im[i])
+                # max() would drop a NaN: it is tested on its own
+                finite = finite and math.isfinite(relative)
+                largest = max(largest, relative)
+            if not finite:
+                break
             if largest < 1e-30:
                 ok[case] = True
                 break
@@ -121,8 +126,6 @@ def _quartic_moduli(coef, out):
                 size = math.hypot(re[i], im[i])
                 lo, hi = min(lo, size), max(hi, size)
             out[case, 0], out[case, 1] = lo, hi
-            # a NaN step compares false and can pass for convergence: such cases go to LAPACK
-            ok[case] = math.isfinite(lo) and math.isfinite(hi)
     return ok
 
 
@@ -140,8 +143,9 @@ def mode_rates(params: np.ndarray) -> np.ndarray:
     c = p[:, L.P_CV] * (p[:, L.P_A] / p[:, L.P_AC]) * np.maximum(p[:, L.P_COMP], p[:, L.P_REB]) + friction
     car = (p[:, L.P_M1], p[:, L.P_M2], p[:, L.P_K], p[:, L.P_KT], c)
     rates = np.empty((p.shape[0], 4))
-    # the roots of the characteristic quartic (~0.3 us a case); LAPACK's eigenvalues of the
-    # state matrix (~6 us) for the rare case where they do not converge (near-double roots)
+    # the roots of the characteristic quartic (~1 us a case); LAPACK's eigenvalues of the
+    # state matrix (~6 us) for the rare cases where they do not converge (near-double roots,
+    # coefficients that under- or overflow)
     ok = _quartic_moduli(_characteristic(*car), rates)
     if not np.all(ok):
         slow = ~ok

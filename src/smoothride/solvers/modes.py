@@ -149,7 +149,7 @@ def mode_rates(params: np.ndarray) -> np.ndarray:
     ok = _quartic_moduli(_characteristic(*car), rates)
     if not np.all(ok):
         slow = ~ok
-        lam = np.abs(np.linalg.eigvals(_system_matrices(*(np.asarray(v)[slow] for v in car))))
+        lam = np.abs(np.linalg.eigvals(_system_matrices(*(v[slow] for v in car))))
         rates[slow, 0], rates[slow, 1] = lam.min(axis=1), lam.max(axis=1)
     for col, base in ((2, L.P_VALVE1), (3, L.P_VALVE2)):
         on = p[:, base + L.V_ON] > 0.0

@@ -386,7 +386,8 @@ def test_mode_rates_agree_with_the_state_matrix_eigenvalues():
     lam = np.abs(np.linalg.eigvals(modes._system_matrices(m1, m2, k, kt, c)))
     assert not ok[-2] and not ok[-1] and np.count_nonzero(~ok) < n // 1000
     np.testing.assert_allclose(out[ok, 1], lam[ok].max(axis=1), rtol=1e-13)
-    np.testing.assert_allclose(out[ok, 0], lam[ok].min(axis=1), rtol=1e-7)
+    lo_error = np.abs(out[ok, 0] / lam[ok].min(axis=1) - 1.0)
+    assert np.max(lo_error) < 1e-7 and np.median(lo_error) < 1e-14  # 1e-7 only where roots nearly meet
     # through mode_rates, the cases Aberth's method leaves go to LAPACK
     params = np.zeros((n, L.N_PARAMS))
     params[:, L.P_M1], params[:, L.P_M2], params[:, L.P_K], params[:, L.P_KT] = m1, m2, k, kt

@@ -315,6 +315,7 @@ def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two
         vr2 = s[si + (S_R1 + 3) * n]
         mode2 = mode[mi + n]
         a2, a2_rate = _valve_area(p, pi, n, P_VALVE1 + N_VALVE_PARAMS, r2, vr2, mode2)
+    # without the down valve a2 is 0.0, but LLVM may not drop "+ 0.0" (the sum could be -0.0)
     area = p[pi + P_AC * n] + a1 + a2 if two_valves else p[pi + P_AC * n] + a1
     ratio = p[pi + P_A * n] / area
     f_linear = _damper_linear(v_rel, ratio, p, pi, n)
@@ -536,8 +537,8 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
     On entry ``k1`` holds the derivative at ``(t, s)``; on return ``s`` and ``mode`` are
     updated in place and ``k1``, ``o`` hold the derivative and outputs at the new state, at
     the time ``t + dt`` exactly (after a split the sub-steps' times sum to it only to
-    rounding; every sample of the single and the batch runs is taken at ``t + dt``).  Returns the number of
-    events handled.
+    rounding; every sample of the single and the batch runs is taken at ``t + dt``).
+    Returns the number of events handled.
     """
     n = s.shape[0]
     remaining = dt

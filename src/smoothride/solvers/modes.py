@@ -14,7 +14,7 @@ from numba import njit
 
 from smoothride.errors import StepTooLargeError
 from smoothride.kernel import layout as L
-from smoothride.solvers.packing import car_params
+from smoothride.solvers.packing import car_params, cars_params
 from smoothride.vehicles import QuarterCar
 
 #: steps per period of the fastest mode, the thesis's rule
@@ -175,7 +175,7 @@ def checked_steps(cars, dt: float | None, params: np.ndarray | None = None) -> n
     """:func:`checked_step` for many cars at once [s]; ``params`` are their packed rows, if at hand."""
     cars = list(cars)
     if params is None:
-        params = np.array([car_params(car) for car in cars]).reshape(len(cars), -1)
+        params = cars_params(cars)
     rate = fastest_rates(params)
     if dt is None:
         return 2.0 * math.pi / rate / STEPS_PER_PERIOD

@@ -84,11 +84,16 @@ def pack(car: QuarterCar, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarra
 
 def pack_many(cars, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(params, road_times, road_heights)`` for many cars on one road, ``params`` one row per car."""
-    rows = [_car_row(car) for car in cars]
-    # one flat iterator: half the time of np.array on the list of rows
-    p = np.fromiter(itertools.chain.from_iterable(rows), float, count=len(rows) * L.N_PARAMS).reshape(-1, L.N_PARAMS)
+    p = cars_params(cars)
     rt, rz = road_params(p, road)
     return p, rt, rz
+
+
+def cars_params(cars) -> np.ndarray:
+    """:func:`car_params` of each car, one row per car, shape ``(n, N_PARAMS)``."""
+    rows = [_car_row(car) for car in cars]
+    # one flat iterator: half the time of np.array on the list of rows
+    return np.fromiter(itertools.chain.from_iterable(rows), float, count=len(rows) * L.N_PARAMS).reshape(-1, L.N_PARAMS)
 
 
 def car_params(car: QuarterCar) -> np.ndarray:

@@ -102,6 +102,36 @@ def test_valve_stops_are_located_exactly():
     assert err < 1e-5 * np.max(np.abs(ad["body_displacement"]))
 
 
+def test_stop_crossing_is_the_root_of_the_interpolant():
+    """The event time inside a step: where the cubic Hermite interpolant of the valve opening
+    reaches the stop, against numpy's roots of the same cubic (random steps, both stops)."""
+    from smoothride.kernel.quarter_car import _hermite_crossing
+
+    rng = np.random.default_rng(7)
+    checked = 0
+    for _ in range(4000):
+        r_max = 10 ** rng.uniform(-5, -2)
+        level = r_max * rng.integers(0, 2)
+        inside = rng.uniform(0.0, r_max)
+        outside = level + (r_max if level else -r_max) * 10 ** rng.uniform(-9, 0)
+        m0, m1 = rng.normal(0.0, 3.0 * r_max, 2)
+        th = _hermite_crossing(inside, m0, outside, m1, level)
+        # the interpolant minus the level, in powers of theta (highest first)
+        c = [2 * (inside - outside) + m0 + m1, 3 * (outside - inside) - 2 * m0 - m1, m0, inside - level]
+        roots = np.roots(c)
+        real = np.sort(roots[(abs(roots.imag) < 1e-9) & (roots.real >= -1e-12) & (roots.real <= 1 + 1e-12)].real)
+        assert 0.0 <= th <= 1.0
+        assert np.min(np.abs(real - th)) < 1e-10, (th, real)
+        if real.size == 1:
+            # the rounding of the cubic's terms over its slope: how well the root is defined
+            slope = np.polyval(np.polyder(c), real[0])
+            conditioning = (abs(inside) + abs(m0) + abs(outside) + abs(m1)) / abs(slope)
+            assert abs(th - real[0]) <= 1e-14 * (1.0 + conditioning), (th, real[0], conditioning)
+            checked += 1
+    assert checked > 3000
+    assert _hermite_crossing(0.0, -1e-4, -1e-6, -1e-4, 0.0) == 0.0  # on the stop at the start
+
+
 def test_energy_conserved_without_damper(shock1):
     """Cv = Cb = 0: after the step, kinetic + spring + tire energy stays constant."""
     car = undamped(shock1)

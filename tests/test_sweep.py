@@ -85,6 +85,22 @@ def test_sigkilled_sweep_resumes_to_the_uninterrupted_result(tmp_path):
     assert not list((killed / "chunks").glob(".*.tmp"))
 
 
+def test_a_killed_write_leaves_no_temporary_behind(tmp_path):
+    """A run killed inside a chunk's write leaves its temporary file; the next run deletes it,
+    but not one that a live process is still writing."""
+    study = load_study(_study(tmp_path))
+    out = tmp_path / "out"
+    (out / "chunks").mkdir(parents=True)
+    gone = subprocess.Popen([sys.executable, "-c", "pass"])
+    gone.wait()
+    stale = out / "chunks" / f".chunk-000001.parquet.{gone.pid}.tmp"
+    live = out / "chunks" / f".chunk-000002.parquet.{os.getppid()}.tmp"
+    stale.write_bytes(b"half a chunk")
+    live.write_bytes(b"being written")
+    engine.prepare(study, out)
+    assert not stale.exists() and live.exists()
+
+
 def test_invalid_cases_are_recorded_not_dropped(tmp_path):
     raw = {"study": {"chunk_size": 3}, "base": {"preset": 2},
            "vary": {"vehicle.sprung_mass": {"values": ["0 kg", "500 kg", "-3 kg"]}}, "metrics": {"keep": ["max_jerk"]}}

@@ -494,26 +494,42 @@ def rk4_step(t, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
     evaluate(t + h, out, mode, p, rt, rz, ds, o)
 
 
+#: iterations of the crossing search; Newton's steps need 3 to 6, bisections up to 53
+_CROSSING_ITERATIONS = 64
+
+
 @njit(**_HOT)
 def _hermite_crossing(r0, m0, r1, m1, level):
-    """First theta in [0, 1] where the cubic Hermite interpolant of r reaches ``level``."""
+    """A theta in [0, 1] where the cubic Hermite interpolant of r reaches ``level``.
+
+    ``r0`` and ``r1`` are r at the ends of the step, on either side of ``level`` (``r0`` may be
+    on it), ``m0`` and ``m1`` the slopes dr/dtheta there (velocity times step).  Newton's method
+    on the cubic, kept inside the bracket of its sign change (a bisection where a Newton step
+    would leave it), from the linear interpolant's crossing; it stops when the step is below
+    1e-15 (theta is the fraction of the step, so that is about the rounding of the event time).
+    """
+    # the interpolant in powers of theta, minus the level
+    c0 = r0 - level
+    c2 = 3.0 * (r1 - r0) - 2.0 * m0 - m1
+    c3 = 2.0 * (r0 - r1) + m0 + m1
     lo, hi = 0.0, 1.0
-    f_lo = r0 - level
-    for _ in range(40):
-        th = 0.5 * (lo + hi)
-        th2 = th * th
-        th3 = th2 * th
-        val = (
-            (2 * th3 - 3 * th2 + 1) * r0
-            + (th3 - 2 * th2 + th) * m0
-            + (-2 * th3 + 3 * th2) * r1
-            + (th3 - th2) * m1
-            - level
-        )
-        if (val > 0.0) == (f_lo > 0.0) and val != 0.0:
+    start_positive = c0 > 0.0
+    th = c0 / (c0 - (r1 - level))  # 0 when r0 is on the level: the crossing is at the start
+    for _ in range(_CROSSING_ITERATIONS):
+        f = ((c3 * th + c2) * th + m0) * th + c0
+        if f == 0.0:
+            return th
+        if (f > 0.0) == start_positive:
             lo = th
         else:
             hi = th
+        slope = (3.0 * c3 * th + 2.0 * c2) * th + m0
+        new = th - f / slope
+        if not (new > lo and new < hi):  # outside the bracket, or not finite (zero slope)
+            new = 0.5 * (lo + hi)
+        if abs(new - th) <= 1e-15:
+            return new
+        th = new
     return hi
 
 
@@ -530,11 +546,48 @@ def _clamp_valves(s, mode, p):
                 s[ir], s[ir + 1] = p[base + V_RMAX], 0.0
 
 
+@njit(**_LANE)
+def _first_event(tc, s, mode, remaining, p, rt, rz, out, o, ds0, o0):
+    """The first valve event inside the step of size ``remaining`` from ``(tc, s)`` to ``out``
+    (outputs ``o`` there): ``(theta, j)``, the fraction of the step and the valve, or
+    ``(2.0, -1)`` without one.  ``ds0`` and ``o0`` are scratch.
+
+    A free valve past a stop reaches it where the cubic Hermite interpolant of its opening
+    does; a valve at a stop leaves it where the linear interpolant of its release margin
+    turns positive.  Ties go to the first valve.
+    """
+    theta = 2.0
+    which = -1
+    for j in range(N_VALVES):
+        base = P_VALVE1 + j * N_VALVE_PARAMS
+        if p[base + V_ON] <= 0.0:
+            continue
+        ir = S_R1 + 2 * j
+        r_max = p[base + V_RMAX]
+        th = 2.0
+        if mode[j] == FREE:
+            r1 = out[ir]
+            if _leaves_travel(r1, r_max):
+                level = 0.0 if r1 < 0.0 else r_max
+                th = _hermite_crossing(s[ir], s[ir + 1] * remaining, r1, out[ir + 1] * remaining, level)
+        else:
+            g1 = _release_from(o, out, mode, j, p)
+            if g1 > 0.0:
+                g0 = release_margin(tc, s, mode, j, p, rt, rz, ds0, o0)
+                th = 0.0 if g0 >= 0.0 else g0 / (g0 - g1)
+        if th < theta:
+            theta = th
+            which = j
+    return theta, which
+
+
 @njit(**_HOT)
-def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
+def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, stepped=False):
     """Advance ``s`` by ``dt`` with RK4, splitting the step at every valve stop event.
 
-    On entry ``k1`` holds the derivative at ``(t, s)``; on return ``s`` and ``mode`` are
+    On entry ``k1`` holds the derivative at ``(t, s)``, and with ``stepped`` ``out``, ``ds``
+    and ``o`` hold the whole step from there as :func:`rk4_step` computes it (the batch
+    kernel's lane step), which is then not computed again.  On return ``s`` and ``mode`` are
     updated in place and ``k1``, ``o`` hold the derivative and outputs at the new state, at
     the time ``t + dt`` exactly (after a split the sub-steps' times sum to it only to
     rounding; every sample of the single and the batch runs is taken at ``t + dt``).
@@ -545,32 +598,11 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
     tc = t
     events = 0
     while remaining > 0.0:
-        rk4_step(tc, s, mode, remaining, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
-        theta = 2.0
-        which = -1
+        if not (stepped and events == 0):
+            rk4_step(tc, s, mode, remaining, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
+        theta, which = 2.0, -1
         if events < _MAX_EVENTS_PER_STEP:
-            for j in range(N_VALVES):
-                base = P_VALVE1 + j * N_VALVE_PARAMS
-                if p[base + V_ON] <= 0.0:
-                    continue
-                ir = S_R1 + 2 * j
-                r_max = p[base + V_RMAX]
-                th = 2.0
-                if mode[j] == FREE:
-                    r1 = out[ir]
-                    if _leaves_travel(r1, r_max):
-                        level = 0.0 if r1 < 0.0 else r_max
-                        th = _hermite_crossing(
-                            s[ir], s[ir + 1] * remaining, r1, out[ir + 1] * remaining, level
-                        )
-                else:
-                    g1 = _release_from(o, out, mode, j, p)
-                    if g1 > 0.0:
-                        g0 = release_margin(tc, s, mode, j, p, rt, rz, k2, tmp)
-                        th = 0.0 if g0 >= 0.0 else g0 / (g0 - g1)
-                if th < theta:
-                    theta = th
-                    which = j
+            theta, which = _first_event(tc, s, mode, remaining, p, rt, rz, out, o, k2, tmp)
         if which < 0:
             for i in range(n):
                 s[i] = out[i]
@@ -900,6 +932,18 @@ def _lane_get(w, l, s, k1, m):
 
 
 @njit(**_HOT)
+def _lane_stepped(w, l, s, two_valves, out, ds, o):
+    """The whole step that :func:`_lane_step` computed for lane ``l`` (from ``s``): the end
+    state ``out``, its derivative ``ds`` and outputs ``o``, as :func:`rk4_step` leaves them."""
+    for i in range(N_STATES):
+        moves = _row_moves(i, two_valves)
+        out[i] = w[(_W_OUT + i) * LANES + l] if moves else s[i]
+        ds[i] = w[(_W_DS + i) * LANES + l] if moves else 0.0
+    for i in range(N_OUTPUTS):
+        o[i] = w[(_W_O + i) * LANES + l]
+
+
+@njit(**_HOT)
 def _lane_put(w, l, s, k1, m, o):
     for i in range(N_STATES):
         w[(_W_S + i) * LANES + l] = s[i]
@@ -966,7 +1010,8 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
                 if w[_W_EV * LANES + l] != 0.0:
                     c = cases[min(l, n_real - 1)]
                     _lane_get(w, l, s, k1, m)
-                    event_step(w[_W_T * LANES + l], s, m, dt[c], params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
+                    _lane_stepped(w, l, s, two_valves, out, ds, o)
+                    event_step(w[_W_T * LANES + l], s, m, dt[c], params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds, True)
                     _lane_put(w, l, s, k1, m, o)
         _lane_metrics(w)
     for l in range(n_real):

@@ -37,6 +37,25 @@ def _write_atomic(frame, path: Path) -> None:
         os.close(dir_fd)
 
 
+def _remove_stale_temporaries(chunks: Path) -> None:
+    """Delete the temporary files of writes that a killed run left half done (their process,
+    named in the file name, is gone); a live run's are left alone."""
+    for tmp in chunks.glob(".chunk-*.tmp"):
+        pid = tmp.suffixes[-2].lstrip(".") if len(tmp.suffixes) >= 2 else ""
+        if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+            tmp.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
 def _manifest(study: Study) -> dict:
     from smoothride import __version__
 
@@ -48,6 +67,7 @@ def _manifest(study: Study) -> dict:
 def prepare(study: Study, out: Path) -> list[int]:
     """Create or check the results folder; return the chunks still to compute."""
     (out / "chunks").mkdir(parents=True, exist_ok=True)
+    _remove_stale_temporaries(out / "chunks")
     manifest = out / "manifest.json"
     if manifest.exists():
         old = json.loads(manifest.read_text())

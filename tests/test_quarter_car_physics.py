@@ -287,6 +287,26 @@ def test_batch_equals_single_runs():
             assert getattr(b, key) == value or (np.isnan(value) and np.isnan(getattr(b, key))), key
 
 
+def test_batch_leaves_the_garbage_collector_as_it_found_it():
+    """simulate_batch pauses the cyclic collector while it makes its summaries, and restores
+    it, also when the batch fails."""
+    import gc
+
+    car, road = thesis_car(1), sr.Step(INCH)
+    assert gc.isenabled()
+    sr.simulate_batch([car], road, 0.05)
+    assert gc.isenabled()
+    with pytest.raises(sr.SolverError):
+        sr.simulate_batch([car], road, 0.05, sr.RK4(dt=1.0))
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        sr.simulate_batch([car], road, 0.05)
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
+
+
 @pytest.mark.parametrize("road", [sr.Step(INCH), sr.Ramp(INCH, 15.4 * INCH), sr.SquareBump(INCH, 0.3, 9.0),
                                   sr.Sine.from_angular(INCH, 25.0),
                                   sr.SampledProfile(np.linspace(0.0, 0.5, 51), INCH * np.sin(np.linspace(0.0, 9.0, 51)))],

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import gc
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -111,9 +114,27 @@ def simulate_batch(cars, road, duration: float, solver: RK4 | None = None) -> li
     duration = _check_run(road, duration)
     for car in cars:
         _check_car(car)
-    met = fixed_step.run_batch(cars, road, duration, solver)
-    travel = np.array([_valve_travel(car) for car in cars], dtype=float)  # None -> NaN
-    return Summary.many_from_metrics(met, road.final_height, travel)
+    with _cyclic_gc_paused():
+        met = fixed_step.run_batch(cars, road, duration, solver)
+        travel = np.array([_valve_travel(car) for car in cars], dtype=float)  # None -> NaN
+        return Summary.many_from_metrics(met, road.final_height, travel)
+
+
+@contextmanager
+def _cyclic_gc_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while a batch makes its many small objects.
+
+    They hold no reference cycles, but their number triggers collections that each walk every
+    live object: with many results kept (a study, the benchmark) that cost ~6 % of a batch.
+    Reference counting frees objects as usual meanwhile.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _valve_travel(car: QuarterCar) -> float | None:

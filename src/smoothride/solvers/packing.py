@@ -14,50 +14,75 @@ from smoothride.vehicles import QuarterCar
 
 _EMPTY = np.zeros(2)
 
+# A row is assembled from the values of its parts (car, orifice, valves, road), in this order,
+# then put in layout order by one column permutation of the whole table: a list per part,
+# the orifice's shared by the cars that share the orifice, instead of ~40 item assignments.
+_CAR_ENTRIES = (L.P_M1, L.P_M2, L.P_INV_M1, L.P_INV_M2, L.P_K, L.P_KT, L.P_G, L.P_LIFT)
+_ORIFICE_ENTRIES = (L.P_A, L.P_AC, L.P_CV, L.P_CB, L.P_COMP, L.P_REB, L.P_FC, L.P_VC, L.P_FBO, L.P_BOR)
+_VALVE_OFFSETS = (L.V_ON, L.V_P, L.V_RMAX, L.V_W2, L.V_CM, L.V_ATH, L.V_FVC, L.V_FVR)
+_VALVE_ENTRIES = tuple(base + k for base in (L.P_VALVE1, L.P_VALVE2) for k in _VALVE_OFFSETS)
+_ROAD_ENTRIES = tuple(L.P_ROAD + k for k in range(L.N_ROAD_PARAMS))
+_ORDER = np.array(_CAR_ENTRIES + _ORIFICE_ENTRIES + _VALVE_ENTRIES + _ROAD_ENTRIES)
+assert sorted(_ORDER.tolist()) == list(range(L.N_PARAMS)), "every packed entry exactly once"
+_NO_VALVE = [0.0] * len(_VALVE_OFFSETS)
+_NO_ROAD = [0.0] * L.N_ROAD_PARAMS
+
+
+def _in_layout(values: np.ndarray) -> np.ndarray:
+    """Rows of values in packing order (``_ORDER``) put in layout order."""
+    out = np.empty_like(values)
+    out[..., _ORDER] = values
+    return out
+
+
+def _orifice_values(orifice: OrificeDamper) -> list[float]:
+    """The orifice's entries (``_ORIFICE_ENTRIES``): eq. 2.5's coefficients, asymmetry,
+    friction and blow-off (an infinite force without one)."""
+    if orifice.blowoff is None:
+        f_blow, slope = math.inf, 1.0
+    else:
+        f_blow, slope = orifice.blowoff.pressure * orifice.piston_area, orifice.blowoff.slope_ratio
+    return [orifice.piston_area, orifice.orifice_area, orifice.viscous_coefficient, orifice.bernoulli_coefficient,
+            orifice.compression_factor, orifice.rebound_factor, orifice.coulomb_friction, orifice.friction_velocity,
+            f_blow, slope]
+
+
+def _valve_values(valve: Valve | None, direction: int, gravity: float) -> list[float]:
+    """A valve's entries (``_VALVE_OFFSETS``) per unit mass (eq. 2.8 divided by M); zeros
+    without a valve."""
+    if valve is None:
+        return _NO_VALVE
+    fv_open = valve.flow_coefficient
+    fv_shut = fv_open if valve.flow_coefficient_rebound is None else valve.flow_coefficient_rebound
+    m = valve.mass
+    return [1.0, valve.area_gain, valve.max_opening, valve.spring_rate / m, valve.damping / m,
+            valve.threshold_acceleration(direction, gravity), fv_open / m, fv_shut / m]
+
+
+def _damper_values(damper: OrificeDamper | InertialValveDamper, gravity: float, orifices: dict) -> list[float]:
+    """The damper's entries (orifice, then both valves); ``orifices`` memoises the orifice's
+    by identity over one packing (many cars often share one orifice)."""
+    valved = isinstance(damper, InertialValveDamper)
+    orifice = damper.orifice if valved else damper
+    fixed = orifices.get(id(orifice))
+    if fixed is None:
+        fixed = orifices[id(orifice)] = _orifice_values(orifice)
+    if not valved:
+        return fixed + _NO_VALVE + _NO_VALVE
+    return fixed + _valve_values(damper.valve, 1, gravity) + _valve_values(damper.down_valve, -1, gravity)
+
+
+def _car_values(car: QuarterCar, orifices: dict) -> list[float]:
+    """Every entry of the car's row in packing order, the road's zero."""
+    m1, m2 = car.sprung_mass, car.unsprung_mass
+    return [m1, m2, 1.0 / m1, 1.0 / m2, car.suspension_rate, car.tire_rate, car.gravity,
+            1.0 if car.tire_can_lift else 0.0, *_damper_values(car.damper, car.gravity, orifices), *_NO_ROAD]
+
 
 def damper_params(damper: OrificeDamper | InertialValveDamper, gravity: float = 9.80665) -> np.ndarray:
     """A full parameter vector with only the damper (and valve) entries filled."""
-    return np.array(_damper_row(damper, gravity))
-
-
-def _damper_row(damper: OrificeDamper | InertialValveDamper, gravity: float) -> list[float]:
-    # a list, made an array once: item assignment on a list costs a fraction of numpy's
-    p = [0.0] * L.N_PARAMS
-    orifice = damper.orifice if isinstance(damper, InertialValveDamper) else damper
-    p[L.P_A] = orifice.piston_area
-    p[L.P_AC] = orifice.orifice_area
-    p[L.P_CV] = orifice.viscous_coefficient
-    p[L.P_CB] = orifice.bernoulli_coefficient
-    p[L.P_COMP] = orifice.compression_factor
-    p[L.P_REB] = orifice.rebound_factor
-    p[L.P_FC] = orifice.coulomb_friction
-    p[L.P_VC] = orifice.friction_velocity
-    if orifice.blowoff is None:
-        p[L.P_FBO], p[L.P_BOR] = math.inf, 1.0
-    else:
-        p[L.P_FBO] = orifice.blowoff.pressure * orifice.piston_area
-        p[L.P_BOR] = orifice.blowoff.slope_ratio
-    if isinstance(damper, InertialValveDamper):
-        for base, valve, direction in (
-            (L.P_VALVE1, damper.valve, 1),
-            (L.P_VALVE2, damper.down_valve, -1),
-        ):
-            if valve is not None:
-                _pack_valve(p, base, valve, direction, gravity)
-    return p
-
-
-def _pack_valve(p: list[float], base: int, valve: Valve, direction: int, gravity: float) -> None:
-    fv_open = valve.flow_coefficient
-    fv_shut = fv_open if valve.flow_coefficient_rebound is None else valve.flow_coefficient_rebound
-    p[base + L.V_ON] = 1.0
-    p[base + L.V_P] = valve.area_gain
-    p[base + L.V_RMAX] = valve.max_opening
-    p[base + L.V_W2] = valve.spring_rate / valve.mass
-    p[base + L.V_CM] = valve.damping / valve.mass
-    p[base + L.V_ATH] = valve.threshold_acceleration(direction, gravity)
-    p[base + L.V_FVC] = fv_open / valve.mass
-    p[base + L.V_FVR] = fv_shut / valve.mass
+    values = [0.0] * len(_CAR_ENTRIES) + _damper_values(damper, gravity, {}) + _NO_ROAD
+    return _in_layout(np.array(values))
 
 
 def road_params(p: np.ndarray, road: Road) -> tuple[np.ndarray, np.ndarray]:
@@ -91,27 +116,16 @@ def pack_many(cars, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def cars_params(cars) -> np.ndarray:
     """:func:`car_params` of each car, one row per car, shape ``(n, N_PARAMS)``."""
-    rows = [_car_row(car) for car in cars]
+    orifices: dict = {}  # the cars keep their orifices alive, so the ids stay theirs
+    rows = [_car_values(car, orifices) for car in cars]
     # one flat iterator: half the time of np.array on the list of rows
-    return np.fromiter(itertools.chain.from_iterable(rows), float, count=len(rows) * L.N_PARAMS).reshape(-1, L.N_PARAMS)
+    values = np.fromiter(itertools.chain.from_iterable(rows), float, count=len(rows) * L.N_PARAMS)
+    return _in_layout(values.reshape(-1, L.N_PARAMS))
 
 
 def car_params(car: QuarterCar) -> np.ndarray:
     """A full parameter vector with the car's entries filled (all but the road's)."""
-    return np.array(_car_row(car))
-
-
-def _car_row(car: QuarterCar) -> list[float]:
-    p = _damper_row(car.damper, car.gravity)
-    p[L.P_M1] = car.sprung_mass
-    p[L.P_M2] = car.unsprung_mass
-    p[L.P_INV_M1] = 1.0 / car.sprung_mass
-    p[L.P_INV_M2] = 1.0 / car.unsprung_mass
-    p[L.P_K] = car.suspension_rate
-    p[L.P_KT] = car.tire_rate
-    p[L.P_G] = car.gravity
-    p[L.P_LIFT] = 1.0 if car.tire_can_lift else 0.0
-    return p
+    return _in_layout(np.array(_car_values(car, {})))
 
 
 def rest_state() -> np.ndarray:

@@ -358,23 +358,22 @@ def _eval_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two
         o[oi + O_TIRE * n] = tire + static_load
 
 
+@njit(**_LANE)
+def _evaluate_case(t, s, mode, p, rt, rz, ds, o, full):
+    """:func:`_eval_at` for one packed case at time ``t``, its road and friction included;
+    inlined, so that RK4's stages make no calls (a call passes each array as seven words)."""
+    z = _road_at(t, p, 0, 1, rt, rz)
+    friction = _friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
+    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, full, True, True)
+
+
 @njit(**_HOT)
 def evaluate(t, s, mode, p, rt, rz, ds, o):
     """Right-hand side ``ds = f(t, s)`` and the per-sample outputs ``o`` in one pass.
 
     ``mode`` holds one integer per valve (FREE or at a stop); a valve at a stop is frozen.
     """
-    z = _road_at(t, p, 0, 1, rt, rz)
-    friction = _friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
-    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, True, True, True)
-
-
-@njit(**_HOT)
-def _derivative(t, s, mode, p, rt, rz, ds):
-    """Right-hand side only (RK4's inner stages): :func:`evaluate` without the outputs."""
-    z = _road_at(t, p, 0, 1, rt, rz)
-    friction = _friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
-    _eval_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, ds, 0, False, True, True)
+    _evaluate_case(t, s, mode, p, rt, rz, ds, o, True)
 
 
 @njit(**_HOT)
@@ -482,16 +481,16 @@ def rk4_step(t, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
     n = s.shape[0]
     for i in range(n):
         tmp[i] = s[i] + 0.5 * h * k1[i]
-    _derivative(t + 0.5 * h, tmp, mode, p, rt, rz, k2)
+    _evaluate_case(t + 0.5 * h, tmp, mode, p, rt, rz, k2, k2, False)
     for i in range(n):
         tmp[i] = s[i] + 0.5 * h * k2[i]
-    _derivative(t + 0.5 * h, tmp, mode, p, rt, rz, k3)
+    _evaluate_case(t + 0.5 * h, tmp, mode, p, rt, rz, k3, k3, False)
     for i in range(n):
         tmp[i] = s[i] + h * k3[i]
-    _derivative(t + h, tmp, mode, p, rt, rz, k4)
+    _evaluate_case(t + h, tmp, mode, p, rt, rz, k4, k4, False)
     for i in range(n):
         out[i] = s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    evaluate(t + h, out, mode, p, rt, rz, ds, o)
+    _evaluate_case(t + h, out, mode, p, rt, rz, ds, o, True)
 
 
 #: iterations of the crossing search; Newton's steps need 3 to 6, bisections up to 53

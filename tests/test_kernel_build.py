@@ -117,3 +117,20 @@ def test_packed_rows_equal_single_packing():
     for row, car in zip(rows, cars, strict=True):
         p, rt1, rz1 = pack(car, road)
         assert np.array_equal(row, p) and np.array_equal(rt, rt1) and np.array_equal(rz, rz1)
+
+
+def test_packing_cars_made_on_the_fly_keeps_each_its_own_orifice():
+    """Rows are memoised by orifice identity within one packing; cars from a generator are
+    freed as they go, and a new orifice may take a freed one's address."""
+    from dataclasses import replace
+
+    from smoothride.presets import thesis_car
+    from smoothride.solvers.packing import car_params, cars_params
+
+    base = thesis_car(1)
+
+    def car(i):
+        return replace(base, damper=replace(base.damper, orifice=replace(base.damper.orifice, orifice_area=1e-6 * (i + 1))))
+
+    rows = cars_params(car(i) for i in range(200))
+    assert np.array_equal(rows, np.array([car_params(car(i)) for i in range(200)]))

@@ -102,34 +102,57 @@ def test_valve_stops_are_located_exactly():
     assert err < 1e-5 * np.max(np.abs(ad["body_displacement"]))
 
 
-def test_stop_crossing_is_the_root_of_the_interpolant():
-    """The event time inside a step: where the cubic Hermite interpolant of the valve opening
-    reaches the stop, against numpy's roots of the same cubic (random steps, both stops)."""
+def _hermite(r0, m0, r1, m1, theta):
+    """The cubic Hermite interpolant on [0, 1], in its own (Hermite) basis."""
+    t2, t3 = theta * theta, theta * theta * theta
+    return (2 * t3 - 3 * t2 + 1) * r0 + (t3 - 2 * t2 + theta) * m0 + (3 * t2 - 2 * t3) * r1 + (t3 - t2) * m1
+
+
+def test_stop_crossing_is_the_first_root_of_the_interpolant():
+    """The event time inside a step: the first theta where the cubic Hermite interpolant of the
+    valve opening reaches the stop it went through, against numpy's roots of the same cubic and
+    a dense scan for an earlier crossing.  Random steps at both stops, from inside the travel,
+    from on the stop heading in, with one and with three crossings."""
     from smoothride.kernel.quarter_car import _hermite_crossing
 
     rng = np.random.default_rng(7)
-    checked = 0
-    for _ in range(4000):
+    grid = np.linspace(0.0, 1.0, 4001)
+    kinds = {"one": 0, "three": 0, "from the stop": 0}
+    for case in range(6000):
         r_max = 10 ** rng.uniform(-5, -2)
         level = r_max * rng.integers(0, 2)
-        inside = rng.uniform(0.0, r_max)
-        outside = level + (r_max if level else -r_max) * 10 ** rng.uniform(-9, 0)
+        out_sign = 1.0 if level else -1.0  # past the stop is above r_max, below 0
+        start = level if case % 5 == 0 else rng.uniform(0.0, r_max)
+        past = level + out_sign * r_max * 10 ** rng.uniform(-9, 0)
         m0, m1 = rng.normal(0.0, 3.0 * r_max, 2)
-        th = _hermite_crossing(inside, m0, outside, m1, level)
-        # the interpolant minus the level, in powers of theta (highest first)
-        c = [2 * (inside - outside) + m0 + m1, 3 * (outside - inside) - 2 * m0 - m1, m0, inside - level]
-        roots = np.roots(c)
-        real = np.sort(roots[(abs(roots.imag) < 1e-9) & (roots.real >= -1e-12) & (roots.real <= 1 + 1e-12)].real)
+        th = _hermite_crossing(start, m0, past, m1, level)
         assert 0.0 <= th <= 1.0
-        assert np.min(np.abs(real - th)) < 1e-10, (th, real)
-        if real.size == 1:
-            # the rounding of the cubic's terms over its slope: how well the root is defined
-            slope = np.polyval(np.polyder(c), real[0])
-            conditioning = (abs(inside) + abs(m0) + abs(outside) + abs(m1)) / abs(slope)
-            assert abs(th - real[0]) <= 1e-14 * (1.0 + conditioning), (th, real[0], conditioning)
-            checked += 1
-    assert checked > 3000
-    assert _hermite_crossing(0.0, -1e-4, -1e-6, -1e-4, 0.0) == 0.0  # on the stop at the start
+        f = out_sign * (_hermite(start, m0, past, m1, grid) - level)  # > 0 past the stop
+        heads_out = f[1] > 0.0 if start == level else False
+        if heads_out:
+            assert th == 0.0
+            continue
+        scale = abs(start) + abs(m0) + abs(past) + abs(m1)
+        slope = out_sign * (_hermite(start, m0, past, m1, th + 1e-7) - _hermite(start, m0, past, m1, th - 1e-7)) / 2e-7
+        assert abs(out_sign * (_hermite(start, m0, past, m1, th) - level)) <= 1e-15 * scale + 1e-9 * abs(slope)
+        assert np.all(f[grid < th - 1e-9] <= 1e-15 * scale), "an earlier crossing was missed"
+        c = [2 * (start - past) + m0 + m1, 3 * (past - start) - 2 * m0 - m1, m0, start - level]
+        roots = np.roots(c)
+        real = roots[(abs(roots.imag) < 1e-9) & (roots.real > 1e-9) & (roots.real <= 1.0)].real
+        if start == level:
+            kinds["from the stop"] += 1
+        elif real.size == 3:
+            kinds["three"] += 1
+        else:
+            kinds["one"] += 1
+        if real.size:
+            conditioning = scale / max(abs(slope), 1e-300)
+            assert abs(th - real.min()) <= 1e-14 * (1.0 + conditioning), (th, real)
+    assert kinds["one"] > 3000 and kinds["three"] > 50 and kinds["from the stop"] > 200, kinds
+    # on the stop heading out, or already past it within the stop tolerance: at the start
+    assert _hermite_crossing(0.0, -1e-4, -1e-6, -1e-4, 0.0) == 0.0
+    assert _hermite_crossing(-1e-14, -1e-6, -1e-6, -1e-6, 0.0) == 0.0
+    assert _hermite_crossing(1e-3 + 1e-14, 1e-4, 1.1e-3, 1e-4, 1e-3) == 0.0
 
 
 def test_energy_conserved_without_damper(shock1):

@@ -86,19 +86,29 @@ def test_sigkilled_sweep_resumes_to_the_uninterrupted_result(tmp_path):
 
 
 def test_a_killed_write_leaves_no_temporary_behind(tmp_path):
-    """A run killed inside a chunk's write leaves its temporary file; the next run deletes it,
-    but not one that a live process is still writing."""
+    """A run killed inside a chunk's write leaves its temporary file; the next run on the same
+    host deletes it (also one named with this very process's id), but not one that a live
+    process is still writing, nor another host's or one of another form."""
     study = load_study(_study(tmp_path))
     out = tmp_path / "out"
-    (out / "chunks").mkdir(parents=True)
+    chunks = out / "chunks"
+    chunks.mkdir(parents=True)
     gone = subprocess.Popen([sys.executable, "-c", "pass"])
     gone.wait()
-    stale = out / "chunks" / f".chunk-000001.parquet.{gone.pid}.tmp"
-    live = out / "chunks" / f".chunk-000002.parquet.{os.getppid()}.tmp"
-    stale.write_bytes(b"half a chunk")
-    live.write_bytes(b"being written")
+    names = {
+        "stale": f".chunk-000001.parquet.{engine._HOST}.{gone.pid}.tmp",
+        "own id": f".chunk-000004.parquet.{engine._HOST}.{os.getpid()}.tmp",
+        "live": f".chunk-000002.parquet.{engine._HOST}.{os.getppid()}.tmp",
+        "other host": f".chunk-000003.parquet.elsewhere-0.{gone.pid}.tmp",
+        "odd digits": f".chunk-000005.parquet.{engine._HOST}.\u00b2\u00b3.tmp",
+        "huge pid": f".chunk-000006.parquet.{engine._HOST}.99999999999999999999.tmp",
+        "too many digits": f".chunk-000007.parquet.{engine._HOST}.9999999999.tmp",
+    }
+    for name in names.values():
+        (chunks / name).write_bytes(b"half a chunk")
     engine.prepare(study, out)
-    assert not stale.exists() and live.exists()
+    left = {label for label, name in names.items() if (chunks / name).exists()}
+    assert left == {"live", "other host", "odd digits", "huge pid", "too many digits"}
 
 
 def test_invalid_cases_are_recorded_not_dropped(tmp_path):

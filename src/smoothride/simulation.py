@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import gc
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +12,7 @@ from smoothride.roads.inputs import Ramp, SampledProfile, Sine, SquareBump, Step
 from smoothride.solvers import adaptive, fixed_step
 from smoothride.solvers.adaptive import Adaptive
 from smoothride.solvers.fixed_step import RK4
+from smoothride.solvers.packing import cyclic_gc_paused
 from smoothride.validation import finite, positive
 from smoothride.vehicles import QuarterCar
 
@@ -114,27 +112,10 @@ def simulate_batch(cars, road, duration: float, solver: RK4 | None = None) -> li
     duration = _check_run(road, duration)
     for car in cars:
         _check_car(car)
-    with _cyclic_gc_paused():
-        met = fixed_step.run_batch(cars, road, duration, solver)
+    met = fixed_step.run_batch(cars, road, duration, solver)
+    with cyclic_gc_paused():
         travel = np.array([_valve_travel(car) for car in cars], dtype=float)  # None -> NaN
         return Summary.many_from_metrics(met, road.final_height, travel)
-
-
-@contextmanager
-def _cyclic_gc_paused() -> Iterator[None]:
-    """Pause Python's cyclic garbage collector while a batch makes its many small objects.
-
-    They hold no reference cycles, but their number triggers collections that each walk every
-    live object: with many results kept (a study, the benchmark) that cost ~6 % of a batch.
-    Reference counting frees objects as usual meanwhile.
-    """
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
 
 
 def _valve_travel(car: QuarterCar) -> float | None:

@@ -440,7 +440,7 @@ def apply_stop_event(t, s, mode, j, p, rt, rz, ds, o):
     ir = S_R1 + 2 * j
     base = P_VALVE1 + j * N_VALVE_PARAMS
     if mode[j] == FREE:
-        closing = s[ir + 1] < 0.0 or s[ir] < 0.5 * p[base + V_RMAX]
+        closing = s[ir] < 0.5 * p[base + V_RMAX]  # the stop it is at, whichever way it moves
         s[ir] = 0.0 if closing else p[base + V_RMAX]
         s[ir + 1] = 0.0
         mode[j] = AT_CLOSED_STOP if closing else AT_OPEN_STOP
@@ -498,22 +498,60 @@ _CROSSING_ITERATIONS = 64
 
 
 @njit(**_HOT)
-def _hermite_crossing(r0, m0, r1, m1, level):
-    """A theta in [0, 1] where the cubic Hermite interpolant of r reaches ``level``.
+def _cubic_turning_points(a, b, c):
+    """The roots of a theta^2 + b theta + c (the cubic's slope) inside (0, 1), in order;
+    2.0 for each one that is not there."""
+    t1, t2 = 2.0, 2.0
+    if a == 0.0:
+        if b != 0.0:
+            t1 = -c / b
+    else:
+        disc = b * b - 4.0 * a * c
+        if disc >= 0.0:
+            q = -0.5 * (b + math.copysign(math.sqrt(disc), b))
+            t1 = q / a
+            t2 = c / q if q != 0.0 else t1
+    t1 = t1 if 0.0 < t1 < 1.0 else 2.0
+    t2 = t2 if 0.0 < t2 < 1.0 else 2.0
+    return min(t1, t2), max(t1, t2)
 
-    ``r0`` and ``r1`` are r at the ends of the step, on either side of ``level`` (``r0`` may be
-    on it), ``m0`` and ``m1`` the slopes dr/dtheta there (velocity times step).  Newton's method
-    on the cubic, kept inside the bracket of its sign change (a bisection where a Newton step
-    would leave it), from the linear interpolant's crossing; it stops when the step is below
-    1e-15 (theta is the fraction of the step, so that is about the rounding of the event time).
+
+@njit(**_HOT)
+def _hermite_crossing(r0, m0, r1, m1, level):
+    """The first theta in [0, 1] where the cubic Hermite interpolant of r reaches ``level``.
+
+    ``r0`` and ``r1`` are r at the ends of the step, ``r1`` past ``level`` (the stop the valve
+    went through), ``m0`` and ``m1`` the slopes dr/dtheta there (velocity times step).  0 when
+    the interpolant starts on the level heading out, or already past it (a free valve may lie
+    within the stop tolerance past it).  The cubic is monotone between its turning points, so
+    the first piece whose end is past the level holds the first crossing, alone: Newton's
+    method finds it, kept inside that piece (a bisection where a step would leave it), from
+    the linear interpolation of the piece's ends, to a step below 1e-15 (theta is the
+    fraction of the step, so that is about the rounding of the event time).
     """
     # the interpolant in powers of theta, minus the level
     c0 = r0 - level
     c2 = 3.0 * (r1 - r0) - 2.0 * m0 - m1
     c3 = 2.0 * (r0 - r1) + m0 + m1
-    lo, hi = 0.0, 1.0
-    start_positive = c0 > 0.0
-    th = c0 / (c0 - (r1 - level))  # 0 when r0 is on the level: the crossing is at the start
+    past_positive = r1 > level
+    # the side the interpolant starts on, or heads to from the level
+    lead = c0 if c0 != 0.0 else (m0 if m0 != 0.0 else (c2 if c2 != 0.0 else c3))
+    start_positive = lead > 0.0
+    if start_positive == past_positive:
+        return 0.0
+    lo, f_lo = 0.0, c0
+    hi, f_hi = 1.0, r1 - level
+    t1, t2 = _cubic_turning_points(3.0 * c3, 2.0 * c2, m0)
+    for t in (t1, t2):
+        if t < 1.0:
+            f_t = ((c3 * t + c2) * t + m0) * t + c0
+            if f_t == 0.0:
+                return t
+            if (f_t > 0.0) != start_positive:
+                hi, f_hi = t, f_t
+                break
+            lo, f_lo = t, f_t
+    th = lo + (hi - lo) * f_lo / (f_lo - f_hi) if f_lo != 0.0 else 0.5 * (lo + hi)
     for _ in range(_CROSSING_ITERATIONS):
         f = ((c3 * th + c2) * th + m0) * th + c0
         if f == 0.0:
@@ -524,7 +562,7 @@ def _hermite_crossing(r0, m0, r1, m1, level):
             hi = th
         slope = (3.0 * c3 * th + 2.0 * c2) * th + m0
         new = th - f / slope
-        if not (new > lo and new < hi):  # outside the bracket, or not finite (zero slope)
+        if not (new > lo and new < hi):  # outside the piece, or not finite (zero slope)
             new = 0.5 * (lo + hi)
         if abs(new - th) <= 1e-15:
             return new

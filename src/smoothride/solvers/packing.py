@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import gc
 import itertools
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -61,12 +64,14 @@ def _valve_values(valve: Valve | None, direction: int, gravity: float) -> list[f
 
 def _damper_values(damper: OrificeDamper | InertialValveDamper, gravity: float, orifices: dict) -> list[float]:
     """The damper's entries (orifice, then both valves); ``orifices`` memoises the orifice's
-    by identity over one packing (many cars often share one orifice)."""
+    by identity over one packing (many cars often share one orifice).  It holds each orifice
+    too, so that no other object can take the id of one that was freed (cars from a generator)."""
     valved = isinstance(damper, InertialValveDamper)
     orifice = damper.orifice if valved else damper
-    fixed = orifices.get(id(orifice))
-    if fixed is None:
-        fixed = orifices[id(orifice)] = _orifice_values(orifice)
+    held, fixed = orifices.get(id(orifice), (None, None))
+    if held is not orifice:
+        fixed = _orifice_values(orifice)
+        orifices[id(orifice)] = (orifice, fixed)
     if not valved:
         return fixed + _NO_VALVE + _NO_VALVE
     return fixed + _valve_values(damper.valve, 1, gravity) + _valve_values(damper.down_valve, -1, gravity)
@@ -116,8 +121,9 @@ def pack_many(cars, road: Road) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def cars_params(cars) -> np.ndarray:
     """:func:`car_params` of each car, one row per car, shape ``(n, N_PARAMS)``."""
-    orifices: dict = {}  # the cars keep their orifices alive, so the ids stay theirs
-    rows = [_car_values(car, orifices) for car in cars]
+    orifices: dict = {}
+    with cyclic_gc_paused():
+        rows = [_car_values(car, orifices) for car in cars]
     # one flat iterator: half the time of np.array on the list of rows
     values = np.fromiter(itertools.chain.from_iterable(rows), float, count=len(rows) * L.N_PARAMS)
     return _in_layout(values.reshape(-1, L.N_PARAMS))
@@ -126,6 +132,25 @@ def cars_params(cars) -> np.ndarray:
 def car_params(car: QuarterCar) -> np.ndarray:
     """A full parameter vector with the car's entries filled (all but the road's)."""
     return _in_layout(np.array(_car_values(car, {})))
+
+
+@contextmanager
+def cyclic_gc_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while many small objects are made.
+
+    Packed rows and summaries hold no reference cycles, but their number triggers collections
+    that each walk every live object: with many results kept (a study, the benchmark) that
+    cost ~6 % of a batch.  Reference counting frees objects as usual meanwhile.  Only around
+    object making: numba's first compilation makes cyclic garbage (+300 MB unfreed if paused).
+    The collector's switch is the process's: pausing in one thread pauses it in all.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def rest_state() -> np.ndarray:

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import json
 import os
+import re
+import socket
 import time
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
@@ -23,9 +25,15 @@ def chunk_path(out: Path, index: int) -> Path:
     return out / "chunks" / f"chunk-{index:06d}.parquet"
 
 
+#: this host in temporary file names (letters, digits and '-'), so that a run cleaning up
+#: after a killed one judges only its own host's processes (a results folder may be shared)
+_HOST = re.sub(r"[^A-Za-z0-9-]", "-", socket.gethostname()) or "host"
+_TEMPORARY = re.compile(r"\.chunk-[0-9]+\.parquet\.(?P<host>[A-Za-z0-9-]+)\.(?P<pid>[0-9]{1,10})\.tmp")
+
+
 def _write_atomic(frame, path: Path) -> None:
     """Write ``frame`` to ``path`` via a temporary file, fsync and rename."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp = path.with_name(f".{path.name}.{_HOST}.{os.getpid()}.tmp")
     frame.to_parquet(tmp, index=False)
     with open(tmp, "rb") as fh:
         os.fsync(fh.fileno())
@@ -38,22 +46,26 @@ def _write_atomic(frame, path: Path) -> None:
 
 
 def _remove_stale_temporaries(chunks: Path) -> None:
-    """Delete the temporary files of writes that a killed run left half done (their process,
-    named in the file name, is gone); a live run's are left alone."""
+    """Delete the temporary files of writes that a killed run left half done on this host
+    (their process, named in the file name, is gone).  Other hosts' files and files of
+    another form are left alone; this process has written nothing yet, so its own are stale."""
     for tmp in chunks.glob(".chunk-*.tmp"):
-        pid = tmp.suffixes[-2].lstrip(".") if len(tmp.suffixes) >= 2 else ""
-        if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
-            tmp.unlink(missing_ok=True)
+        match = _TEMPORARY.fullmatch(tmp.name)
+        if match and match["host"] == _HOST:
+            pid = int(match["pid"])
+            if pid == os.getpid() or not _alive(pid):
+                tmp.unlink(missing_ok=True)
 
 
 def _alive(pid: int) -> bool:
+    """Whether process ``pid`` of this host exists (an unknowable answer counts as yes)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:  # another user's process
+    except (PermissionError, OverflowError, ValueError):  # another user's; not a pid here
         return True
-    return True
+    return pid > 0
 
 
 def _manifest(study: Study) -> dict:

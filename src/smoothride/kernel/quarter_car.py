@@ -493,7 +493,8 @@ def rk4_step(t, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
     _evaluate_case(t + h, out, mode, p, rt, rz, ds, o, True)
 
 
-#: iterations of the crossing search; Newton's steps need 3 to 6, bisections up to 53
+#: iterations of the crossing search: Newton's steps typically need 2 to 8, bisections (near a
+#: tangency) up to about 55
 _CROSSING_ITERATIONS = 64
 
 

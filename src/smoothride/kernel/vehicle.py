@@ -263,7 +263,7 @@ def _step(t, s, mode, dt, pb, pc, geo, rt, rz, out, k1, k2, k3, k4, tmp, o, o0, 
         ir = N_BODY_STATES + c * N_CORNER_STATES + C_R1 + 2 * j
         r_max = pc[c * N_PARAMS + P_VALVE1 + j * N_VALVE_PARAMS + V_RMAX]
         if mode[which] == FREE:
-            closing = s[ir + 1] < 0.0 or s[ir] < 0.5 * r_max
+            closing = s[ir] < 0.5 * r_max  # the stop it is at, whichever way it moves (as apply_stop_event)
             s[ir] = 0.0 if closing else r_max
             s[ir + 1] = 0.0
             mode[which] = AT_CLOSED_STOP if closing else AT_OPEN_STOP

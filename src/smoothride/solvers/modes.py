@@ -57,7 +57,7 @@ def _characteristic(m1, m2, k, kt, c) -> np.ndarray:
     return np.stack([c * (m1 + m2) / mm, (k + kt) / m2 + k / m1, c * kt / mm, k * kt / mm], axis=-1)
 
 
-#: Aberth iterations before a case is handed to LAPACK (about 10 suffice for simple roots)
+#: Aberth iterations before a case is handed to LAPACK (4 to 12 suffice for simple roots)
 _ABERTH_ITERATIONS = 80
 
 
@@ -104,9 +104,9 @@ def _quartic_moduli(coef, out):
     written).  Returns a flag per case, True where the iteration converged: every correction
     finite, every root's last one below 1e-15 of its modulus.  The other cases (a0 not
     positive and finite, no start, a zero derivative, overflow, near-double roots) are left to
-    the caller.  The start is near the roots (:func:`_paired_start`): 4 iterations for the thesis's car,
-    where a start on the circle |lambda| = a0^(1/4) needed 8 to 12.  Complex numbers are kept as
-    pairs of floats: numba's complex division is several times slower.
+    the caller.  The start is near the roots (:func:`_paired_start`): 4 iterations for the
+    thesis's car, where a start on the circle |lambda| = a0^(1/4) needed 8 to 12.  Complex
+    numbers are kept as pairs of floats: numba's complex division is several times slower.
     """
     n = coef.shape[0]
     ok = np.zeros(n, dtype=np.bool_)
@@ -115,7 +115,7 @@ def _quartic_moduli(coef, out):
     for case in range(n):
         a3, a2, a1, a0 = coef[case, 0], coef[case, 1], coef[case, 2], coef[case, 3]
         if not (a0 > 0.0 and math.isfinite(a0 + a1 + a2 + a3)):
-            continue  # no start circle (a0 underflowed), or no polynomial at all
+            continue  # a0 underflowed (no start), or no polynomial at all
         if not _paired_start(a3, a2, a1, a0, re, im):
             continue
         for _ in range(_ABERTH_ITERATIONS):

@@ -377,15 +377,19 @@ def evaluate(t, s, mode, p, rt, rz, ds, o):
 
 
 @njit(**_HOT)
-def _release_at(o, oi, s, si, mode_j, j, p, pi, n):
-    """Release margin of valve ``j`` at stop ``mode_j`` from evaluated outputs ``o`` at ``s``."""
+def _margin(s, si, mode_j, j, p, pi, n, wheel_acc):
+    """Release margin of valve ``j`` at stop ``mode_j`` at state ``s`` whose wheel
+    acceleration is ``wheel_acc`` [m/s^2]."""
     base = P_VALVE1 + j * N_VALVE_PARAMS
     ir = S_R1 + 2 * j
-    acc = _valve_acc(
-        p, pi, n, base, 1.0 - 2.0 * j, s[si + ir * n], 0.0, o[oi + O_ACC_WHEEL * n],
-        s[si + S_VY * n] - s[si + S_VX * n],
-    )
+    acc = _valve_acc(p, pi, n, base, 1.0 - 2.0 * j, s[si + ir * n], 0.0, wheel_acc, s[si + S_VY * n] - s[si + S_VX * n])
     return acc if mode_j == AT_CLOSED_STOP else -acc
+
+
+@njit(**_HOT)
+def _release_at(o, oi, s, si, mode_j, j, p, pi, n):
+    """Release margin of valve ``j`` at stop ``mode_j`` from evaluated outputs ``o`` at ``s``."""
+    return _margin(s, si, mode_j, j, p, pi, n, o[oi + O_ACC_WHEEL * n])
 
 
 @njit(**_HOT)
@@ -585,10 +589,10 @@ def _clamp_valves(s, mode, p):
 
 
 @njit(**_LANE)
-def _first_event(tc, s, mode, remaining, p, rt, rz, out, o, ds0, o0):
-    """The first valve event inside the step of size ``remaining`` from ``(tc, s)`` to ``out``
-    (outputs ``o`` there): ``(theta, j)``, the fraction of the step and the valve, or
-    ``(2.0, -1)`` without one.  ``ds0`` and ``o0`` are scratch.
+def _first_event(s, k1, mode, remaining, p, out, o):
+    """The first valve event inside the step of size ``remaining`` from ``s`` (derivative
+    ``k1``) to ``out`` (outputs ``o`` there): ``(theta, j)``, the fraction of the step and the
+    valve, or ``(2.0, -1)`` without one.
 
     A free valve past a stop reaches it where the cubic Hermite interpolant of its opening
     does; a valve at a stop leaves it where the linear interpolant of its release margin
@@ -611,7 +615,7 @@ def _first_event(tc, s, mode, remaining, p, rt, rz, out, o, ds0, o0):
         else:
             g1 = _release_from(o, out, mode, j, p)
             if g1 > 0.0:
-                g0 = release_margin(tc, s, mode, j, p, rt, rz, ds0, o0)
+                g0 = _margin(s, 0, mode[j], j, p, 0, 1, k1[S_VY])
                 th = 0.0 if g0 >= 0.0 else g0 / (g0 - g1)
         if th < theta:
             theta = th
@@ -640,7 +644,7 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, stepp
             rk4_step(tc, s, mode, remaining, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
         theta, which = 2.0, -1
         if events < _MAX_EVENTS_PER_STEP:
-            theta, which = _first_event(tc, s, mode, remaining, p, rt, rz, out, o, k2, tmp)
+            theta, which = _first_event(s, k1, mode, remaining, p, out, o)
         if which < 0:
             for i in range(n):
                 s[i] = out[i]
@@ -658,8 +662,13 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, stepp
             remaining -= h
         if remaining < 1e-12 * dt:
             remaining = 0.0
+        landing = mode[which] == FREE
         apply_stop_event(tc, s, mode, which, p, rt, rz, ds, o)
-        evaluate(tc, s, mode, p, rt, rz, k1, o)
+        if landing and mode[which] != FREE:  # held: apply_stop_event evaluated s in this mode
+            for i in range(n):
+                k1[i] = ds[i]
+        else:
+            evaluate(tc, s, mode, p, rt, rz, k1, o)
         events += 1
     if events > 0:
         evaluate(t + dt, s, mode, p, rt, rz, k1, o)

@@ -270,9 +270,10 @@ def _step(t, s, mode, dt, pb, pc, geo, rt, rz, out, k1, k2, k3, k4, tmp, o, o0, 
             evaluate(tc, s, mode, pb, pc, geo, rt, rz, k1, o, scratch)
             if _release(o, s, mode, c, j, pc) > 0.0:
                 mode[which] = FREE
+                evaluate(tc, s, mode, pb, pc, geo, rt, rz, k1, o, scratch)
         else:
             mode[which] = FREE
-        evaluate(tc, s, mode, pb, pc, geo, rt, rz, k1, o, scratch)
+            evaluate(tc, s, mode, pb, pc, geo, rt, rz, k1, o, scratch)
         events += 1
     return events
 

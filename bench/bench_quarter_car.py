@@ -4,8 +4,9 @@ Prints simulations per second for the batch kernel (all cores; through ``simulat
 its kernel alone), the single-run kernel and scipy's solve_ivp (LSODA, rtol 1e-6) on a subset,
 their ratios measured in this run, and the peak-jerk agreement with a tight-tolerance adaptive
 solution.  The engines run in interleaved rounds and the best of each is reported, as the speed
-of a shared machine drifts by up to 2x within a minute; so is the batch / solve_ivp ratio of
-every round and their median (each round's two engines see about the same machine).
+of a shared machine drifts by up to 2x within a minute; so are the batch / solve_ivp and the
+kernel / solve_ivp ratios of every round and their medians (each round's engines see about the
+same machine).
 
     python bench/bench_quarter_car.py [--n 10000] [--ivp 20] [--duration 1.0] [--rounds 5]
 """
@@ -95,7 +96,7 @@ def main() -> None:
             rates[name].append(rate)
     best = {name: max(r) for name, r in rates.items()}
     batch, single, loose = results["batch"], results["single"], results["ivp"]
-    per_round = [b / i for b, i in zip(rates["batch"], rates["ivp"], strict=True)]
+    per_round = {name: [b / i for b, i in zip(rates[name], rates["ivp"], strict=True)] for name in ("batch", "kernel")}
 
     tight = sr.Adaptive(method="LSODA", rtol=1e-10, atol=1e-13, output_dt=1e-5)
     ref = [sr.simulate(c, road, args.duration, tight).summary() for c in subset]
@@ -108,9 +109,12 @@ def main() -> None:
     print(f"  its kernel alone (arrays in)   : {best['kernel']:10.0f} simulations/s")
     print(f"single-run kernel (simulate)     : {best['single']:10.1f} simulations/s   "
           f"(batch / single = {best['batch'] / best['single']:.1f}x)")
-    print(f"solve_ivp LSODA rtol 1e-6        : {best['ivp']:10.2f} simulations/s   "
-          f"(batch / solve_ivp: best / best {best['batch'] / best['ivp']:.0f}x, median of rounds "
-          f"{np.median(per_round):.0f}x; per round {', '.join(f'{r:.0f}x' for r in per_round)})")
+    print(f"solve_ivp LSODA rtol 1e-6        : {best['ivp']:10.2f} simulations/s")
+    for name, label in (("batch", "batch  / solve_ivp"), ("kernel", "kernel / solve_ivp")):
+        ratios = per_round[name]
+        print(f"  {label}: best / best {best[name] / best['ivp']:5.0f}x, median of rounds "
+              f"{np.median(ratios):5.0f}x, lowest round {min(ratios):5.0f}x; "
+              f"per round {', '.join(f'{r:.0f}x' for r in ratios)}")
     print(f"peak jerk vs tight adaptive (rtol 1e-10), worst of {len(subset)}: batch {err_batch:.3%}, "
           f"solve_ivp rtol 1e-6 {err_ivp:.3%}")
     assert all(abs(s.max_jerk - b.max_jerk) <= 1e-9 * abs(b.max_jerk) for s, b in zip(single, batch))

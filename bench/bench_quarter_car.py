@@ -1,8 +1,9 @@
 """Benchmark: N step responses of shock #1 with randomly perturbed parameters.
 
-Prints simulations per second for the batch kernel (all cores; through ``simulate_batch``, and
-its kernel alone), the single-run kernel and scipy's solve_ivp (LSODA, rtol 1e-6) on a subset,
-their ratios measured in this run, and the peak-jerk agreement with a tight-tolerance adaptive
+Prints simulations per second for the batch kernel on all cores (alone, packed arrays in and
+metrics out, and through ``simulate_batch``, which adds packing the cars and making their
+summaries in Python), the single-run kernel (through ``simulate``) and scipy's solve_ivp (LSODA,
+rtol 1e-6) on a subset, their ratios measured in this run, and the peak-jerk agreement with a tight-tolerance adaptive
 solution.  The engines run in interleaved rounds and the best of each is reported, as the speed
 of a shared machine drifts by up to 2x within a minute; so are the batch / solve_ivp and the
 kernel / solve_ivp ratios of every round and their medians (each round's engines see about the
@@ -105,12 +106,12 @@ def main() -> None:
     dt = sr.RK4().step_for(cars[0])
     print(f"cores: {os.cpu_count()}, cases: {args.n}, simulated {args.duration} s, RK4 dt ~ {dt:.3g} s "
           f"({int(args.duration / dt)} steps), best of {args.rounds} interleaved rounds")
-    print(f"batch (simulate_batch, all cores): {best['batch']:10.0f} simulations/s")
-    print(f"  its kernel alone (arrays in)   : {best['kernel']:10.0f} simulations/s")
-    print(f"single-run kernel (simulate)     : {best['single']:10.1f} simulations/s   "
-          f"(batch / single = {best['batch'] / best['single']:.1f}x)")
-    print(f"solve_ivp LSODA rtol 1e-6        : {best['ivp']:10.2f} simulations/s")
-    for name, label in (("batch", "batch  / solve_ivp"), ("kernel", "kernel / solve_ivp")):
+    print(f"batch kernel alone (integrate_batch)    : {best['kernel']:10.0f} simulations/s")
+    print(f"batch through simulate_batch            : {best['batch']:10.0f} simulations/s")
+    print(f"single-run kernel (simulate)            : {best['single']:10.1f} simulations/s   "
+          f"(simulate_batch / single = {best['batch'] / best['single']:.1f}x)")
+    print(f"solve_ivp LSODA rtol 1e-6               : {best['ivp']:10.2f} simulations/s")
+    for name, label in (("kernel", "batch kernel   / solve_ivp"), ("batch", "simulate_batch / solve_ivp")):
         ratios = per_round[name]
         print(f"  {label}: best / best {best[name] / best['ivp']:5.0f}x, median of rounds "
               f"{np.median(ratios):5.0f}x, lowest round {min(ratios):5.0f}x; "

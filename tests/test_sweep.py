@@ -227,3 +227,37 @@ def test_invalid_study_definitions(patch, needle):
     raw.update(patch)
     with pytest.raises(sr.ParameterError, match=needle):  # ConfigError is a ParameterError
         parse_study(raw)
+
+
+@pytest.mark.parametrize("travel", ["needed", "fixed"])
+@pytest.mark.parametrize("names, row", [
+    ((), ()),
+    (("vehicle.sprung_mass",), (500.0,)),
+    (("damper.orifice_area",), (4e-6,)),
+    (("valve.mass",), (0.08,)),
+    (("vehicle.tire_rate", "valve.natural_frequency", "valve.damping_ratio"), (2.0e5, 60.0, 0.4)),
+])
+def test_a_case_changes_what_it_varies_and_keeps_the_rest(names, row, travel):
+    """apply: the varied values are taken, every other value is the base car's, and the valve
+    is sized as retune_valve sizes it (travel 'needed') or keeps its travel ('fixed')."""
+    from smoothride.design.procedure import retune_valve
+
+    base = thesis_car(1)
+    raw = {"base": {"preset": 1, "valve_travel": travel}}
+    car = apply(base, names, row, raw)
+    varied = dict(zip(names, row))
+    for name in ("sprung_mass", "unsprung_mass", "suspension_rate", "tire_rate"):
+        assert getattr(car, name) == varied.get(f"vehicle.{name}", getattr(base, name))
+    for name in ("piston_area", "orifice_area", "viscous_coefficient", "bernoulli_coefficient"):
+        assert getattr(car.damper.orifice, name) == varied.get(f"damper.{name}", getattr(base.damper.orifice, name))
+    valve, base_valve = car.damper.valve, base.damper.valve
+    wn = varied.get("valve.natural_frequency", base_valve.natural_frequency)
+    assert valve.mass == varied.get("valve.mass", base_valve.mass)
+    assert valve.natural_frequency == pytest.approx(wn, rel=1e-12)
+    assert valve.damping_ratio == pytest.approx(varied.get("valve.damping_ratio", base_valve.damping_ratio), rel=1e-12)
+    assert valve.max_area / car.damper.orifice.orifice_area == pytest.approx(
+        base_valve.max_area / base.damper.orifice.orifice_area, rel=1e-12)
+    if travel == "fixed":
+        assert valve.max_opening == base_valve.max_opening
+    else:
+        assert valve.max_opening == retune_valve(car, wn).damper.valve.max_opening

@@ -16,8 +16,14 @@ def _number(name: str, value: object, unit: str) -> float:
     return v
 
 
+# Each check first takes the common case, a finite Python float, in one comparison: the records
+# are made by the ten thousand in a study (a car and its damper and valve check 36 values).
+
+
 def finite(name: str, value: object, unit: str) -> float:
     """Return ``value`` as a float, requiring it to be finite."""
+    if type(value) is float and -math.inf < value < math.inf:
+        return value
     v = _number(name, value, unit)
     if not math.isfinite(v):
         raise ParameterError(f"{name} = {v} {unit} is not finite")
@@ -26,6 +32,8 @@ def finite(name: str, value: object, unit: str) -> float:
 
 def positive(name: str, value: object, unit: str) -> float:
     """Return ``value`` as a float, requiring it to be finite and > 0."""
+    if type(value) is float and 0.0 < value < math.inf:
+        return value
     v = finite(name, value, unit)
     if v <= 0.0:
         raise ParameterError(f"{name} = {v:g} {unit} must be > 0")
@@ -34,6 +42,8 @@ def positive(name: str, value: object, unit: str) -> float:
 
 def non_negative(name: str, value: object, unit: str) -> float:
     """Return ``value`` as a float, requiring it to be finite and >= 0."""
+    if type(value) is float and 0.0 <= value < math.inf:
+        return value
     v = finite(name, value, unit)
     if v < 0.0:
         raise ParameterError(f"{name} = {v:g} {unit} must be >= 0")

@@ -64,14 +64,15 @@ def apply(car: QuarterCar, names, row, raw: dict) -> QuarterCar:
     vehicle = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("vehicle.")}
     damper_fields = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("damper.")}
     valve_fields = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("valve.")}
-    car = replace(car, **vehicle)
+    # a record is only re-made (and re-checked) where something of it changes
+    car = replace(car, **vehicle) if vehicle else car
     damper = car.damper
     orifice = damper.orifice if isinstance(damper, InertialValveDamper) else damper
-    orifice = replace(orifice, **damper_fields)
+    orifice = replace(orifice, **damper_fields) if damper_fields else orifice
     if not isinstance(damper, InertialValveDamper):
         if valve_fields:
             raise ParameterError("valve parameters are varied but the base damper has no valve")
-        return car.with_damper(orifice)
+        return car.with_damper(orifice) if orifice is not damper else car
     valve = damper.valve
     mass = valve_fields.get("mass", valve.mass)
     wn = valve_fields.get("natural_frequency", valve.natural_frequency)
@@ -80,8 +81,10 @@ def apply(car: QuarterCar, names, row, raw: dict) -> QuarterCar:
     base = raw.get("base", {})
     travel = base.get("valve_travel", "needed")
     if travel == "needed":  # the thesis program's sizing, with the new Ac, mass and frequency
-        resized = car.with_damper(InertialValveDamper(orifice, replace(valve, mass=mass), damper.down_valve))
-        return retune_valve(resized, wn, area_ratio=ratio, damping_ratio=zeta,
+        if mass != valve.mass or orifice is not damper.orifice:
+            valve = replace(valve, mass=mass) if mass != valve.mass else valve
+            car = car.with_damper(InertialValveDamper(orifice, valve, damper.down_valve))
+        return retune_valve(car, wn, area_ratio=ratio, damping_ratio=zeta,
                             design_step=_design_step(base.get("design_step", "1 in")))
     if travel != "fixed":
         raise ConfigError(f"base.valve_travel = {travel!r} must be 'needed' or 'fixed'")

@@ -16,6 +16,7 @@ import uuid
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
@@ -543,3 +544,19 @@ def test_cli_valid_config_runs(tmp_path):
     assert result.returncode == 0, result.stderr
     assert result.stderr.strip() == ""
     assert "soft" in result.stdout
+
+
+@pytest.mark.parametrize("value", [1.5, 0.0, -0.0, -2.0, 1e308, 5e-324, math.inf, -math.inf, math.nan, True, 3, 0,
+                                   np.float64(2.0), np.float64(math.inf), "1.0", None])
+def test_the_checks_accept_exactly_the_finite_numbers_of_their_range(value):
+    """finite, positive and non_negative (with their fast path for plain floats) against the rule."""
+    from smoothride.validation import finite, non_negative, positive
+
+    number = not isinstance(value, bool) and isinstance(value, (int, float))
+    for check, allowed in ((finite, lambda v: True), (positive, lambda v: v > 0.0), (non_negative, lambda v: v >= 0.0)):
+        if number and math.isfinite(value) and allowed(float(value)):
+            result = check("p", value, "m")
+            assert type(result) in (float, np.float64) and result == value
+        else:
+            with pytest.raises(ParameterError, match="p"):
+                check("p", value, "m")

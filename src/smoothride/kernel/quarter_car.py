@@ -435,19 +435,25 @@ def release_margin(t, s, mode, j, p, rt, rz, ds, o):
 
 
 @njit(**_HOT)
+def _land(s, ir, r_max):
+    """Put a free valve that reached a stop on it: its opening ``s[ir]`` on the stop it is
+    at (whichever way it moves), its velocity ``s[ir + 1]`` zeroed.  Returns the valve's new
+    mode.  The rule of every kernel (quarter car, rigid body) and solver."""
+    closing = s[ir] < 0.5 * r_max
+    s[ir] = 0.0 if closing else r_max
+    s[ir + 1] = 0.0
+    return AT_CLOSED_STOP if closing else AT_OPEN_STOP
+
+
+@njit(**_HOT)
 def apply_stop_event(t, s, mode, j, p, rt, rz, ds, o):
     """Change valve ``j``'s mode at a located event (the rule both solvers use).
 
     A free valve reaching a stop lands on it with zero velocity and stays there unless the net
     force already pushes it away; a valve at a stop whose release force turned positive is freed.
     """
-    ir = S_R1 + 2 * j
-    base = P_VALVE1 + j * N_VALVE_PARAMS
     if mode[j] == FREE:
-        closing = s[ir] < 0.5 * p[base + V_RMAX]  # the stop it is at, whichever way it moves
-        s[ir] = 0.0 if closing else p[base + V_RMAX]
-        s[ir + 1] = 0.0
-        mode[j] = AT_CLOSED_STOP if closing else AT_OPEN_STOP
+        mode[j] = _land(s, S_R1 + 2 * j, p[P_VALVE1 + j * N_VALVE_PARAMS + V_RMAX])
         if release_margin(t, s, mode, j, p, rt, rz, ds, o) > 0.0:
             mode[j] = FREE
     else:
@@ -576,6 +582,26 @@ def _hermite_crossing(r0, m0, r1, m1, level):
 
 
 @njit(**_HOT)
+def _stop_fraction(r0, v0, r1, v1, r_max, h):
+    """Fraction of a step of size ``h`` at which a free valve, at opening ``r0`` with velocity
+    ``v0`` at its start and ``r1``, ``v1`` at its end, reaches the stop it went past (the
+    first crossing of the cubic Hermite interpolant); 2.0 if it stays within its travel.
+    The rule of every kernel (quarter car, rigid body)."""
+    if not _leaves_travel(r1, r_max):
+        return 2.0
+    level = 0.0 if r1 < 0.0 else r_max
+    return _hermite_crossing(r0, v0 * h, r1, v1 * h, level)
+
+
+@njit(**_HOT)
+def _release_fraction(g0, g1):
+    """Fraction of a step at which a valve leaves its stop: where the linear interpolant of
+    its release margin, ``g0`` at the start and ``g1`` > 0 at the end, turns positive (0 if
+    it already was).  The rule of every kernel (quarter car, rigid body)."""
+    return 0.0 if g0 >= 0.0 else g0 / (g0 - g1)
+
+
+@njit(**_HOT)
 def _clamp_valves(s, mode, p):
     """Put free valves that left their travel back on the stop (last resort after many events)."""
     for j in range(N_VALVES):
@@ -608,15 +634,11 @@ def _first_event(s, k1, mode, remaining, p, out, o):
         r_max = p[base + V_RMAX]
         th = 2.0
         if mode[j] == FREE:
-            r1 = out[ir]
-            if _leaves_travel(r1, r_max):
-                level = 0.0 if r1 < 0.0 else r_max
-                th = _hermite_crossing(s[ir], s[ir + 1] * remaining, r1, out[ir + 1] * remaining, level)
+            th = _stop_fraction(s[ir], s[ir + 1], out[ir], out[ir + 1], r_max, remaining)
         else:
             g1 = _release_from(o, out, mode, j, p)
             if g1 > 0.0:
-                g0 = _margin(s, 0, mode[j], j, p, 0, 1, k1[S_VY])
-                th = 0.0 if g0 >= 0.0 else g0 / (g0 - g1)
+                th = _release_fraction(_margin(s, 0, mode[j], j, p, 0, 1, k1[S_VY]), g1)
         if th < theta:
             theta = th
             which = j

@@ -24,7 +24,6 @@ from numba import njit
 
 from smoothride.kernel.layout import (
     AT_CLOSED_STOP,
-    AT_OPEN_STOP,
     FREE,
     N_PARAMS,
     N_VALVE_PARAMS,
@@ -44,13 +43,14 @@ from smoothride.kernel.layout import (
 from smoothride.kernel.quarter_car import (
     _HOT,
     _MAX_EVENTS_PER_STEP,
-    _STOP_TOLERANCE,
     _damper_linear,
     _damper_rate,
     _damper_total,
     _friction_shape,
-    _hermite_crossing,
+    _land,
+    _release_fraction,
     _road_at,
+    _stop_fraction,
     _valve_acc,
     _valve_area,
     _valve_rhs,
@@ -233,15 +233,11 @@ def _step(t, s, mode, dt, pb, pc, geo, rt, rz, out, k1, k2, k3, k4, tmp, o, o0, 
                     r_max = pc[q + P_VALVE1 + j * N_VALVE_PARAMS + V_RMAX]
                     th = 2.0
                     if mode[2 * c + j] == FREE:
-                        r1 = out[ir]
-                        if r1 < -_STOP_TOLERANCE * r_max or r1 > (1.0 + _STOP_TOLERANCE) * r_max:
-                            level = 0.0 if r1 < 0.0 else r_max
-                            th = _hermite_crossing(s[ir], s[ir + 1] * remaining, r1, out[ir + 1] * remaining, level)
+                        th = _stop_fraction(s[ir], s[ir + 1], out[ir], out[ir + 1], r_max, remaining)
                     else:
                         g1 = _release(o, out, mode, c, j, pc)
                         if g1 > 0.0:
-                            g0 = _release(o0, s, mode, c, j, pc)
-                            th = 0.0 if g0 >= 0.0 else g0 / (g0 - g1)
+                            th = _release_fraction(_release(o0, s, mode, c, j, pc), g1)
                     if th < theta:
                         theta = th
                         which = 2 * c + j
@@ -263,10 +259,7 @@ def _step(t, s, mode, dt, pb, pc, geo, rt, rz, out, k1, k2, k3, k4, tmp, o, o0, 
         ir = N_BODY_STATES + c * N_CORNER_STATES + C_R1 + 2 * j
         r_max = pc[c * N_PARAMS + P_VALVE1 + j * N_VALVE_PARAMS + V_RMAX]
         if mode[which] == FREE:
-            closing = s[ir] < 0.5 * r_max  # the stop it is at, whichever way it moves (as apply_stop_event)
-            s[ir] = 0.0 if closing else r_max
-            s[ir + 1] = 0.0
-            mode[which] = AT_CLOSED_STOP if closing else AT_OPEN_STOP
+            mode[which] = _land(s, ir, r_max)
             evaluate(tc, s, mode, pb, pc, geo, rt, rz, k1, o, scratch)
             if _release(o, s, mode, c, j, pc) > 0.0:
                 mode[which] = FREE

@@ -198,6 +198,7 @@ def compute_chunk(raw_json: str, index: int):
     for j, name in enumerate(study.names):
         data[name] = rows[:, j]
     metric_values = {m: np.full(len(cars), np.nan) for m in study.metrics}
+    kept, comfort = study.summary_metrics, bool(study.comfort_metrics)
     for i, c in enumerate(cars):
         if c is None:
             continue
@@ -205,11 +206,11 @@ def compute_chunk(raw_json: str, index: int):
         if isinstance(s, Exception):
             status[i], message[i] = "failed", str(s)
             continue
-        for m in study.summary_metrics:
+        for m in kept:
             metric_values[m][i] = float(getattr(s, m))
         if not all(math.isfinite(getattr(s, f)) for f in ("max_jerk", "max_acceleration", "damper_energy")):
             status[i], message[i] = "diverged", "non-finite response"
-        elif study.comfort_metrics:
+        elif comfort:
             _comfort(c, the_road, study, metric_values, i)
     if study.optimisation is not None:
         data.update(_optimise(study, raw, car0, the_road, rows, status))

@@ -16,8 +16,8 @@ def _number(name: str, value: object, unit: str) -> float:
     return v
 
 
-# Each check first takes the common case, a finite Python float, in one comparison: the records
-# are made by the ten thousand in a study (a car and its damper and valve check 36 values).
+# Each check first takes the common case, a finite Python float, in one comparison: a study
+# makes and checks its cases' records by the ten thousand.
 
 
 def finite(name: str, value: object, unit: str) -> float:

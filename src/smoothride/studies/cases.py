@@ -81,8 +81,9 @@ def apply(car: QuarterCar, names, row, raw: dict) -> QuarterCar:
     base = raw.get("base", {})
     travel = base.get("valve_travel", "needed")
     if travel == "needed":  # the thesis program's sizing, with the new Ac, mass and frequency
-        if mass != valve.mass or orifice is not damper.orifice:
-            valve = replace(valve, mass=mass) if mass != valve.mass else valve
+        if mass != valve.mass:
+            valve = replace(valve, mass=mass)
+        if valve is not damper.valve or orifice is not damper.orifice:
             car = car.with_damper(InertialValveDamper(orifice, valve, damper.down_valve))
         return retune_valve(car, wn, area_ratio=ratio, damping_ratio=zeta,
                             design_step=_design_step(base.get("design_step", "1 in")))

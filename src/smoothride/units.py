@@ -229,8 +229,75 @@ def header_unit(header: str) -> tuple[str, str | None]:
     return parts[0], unit_alias(tokens[0]) + "".join(f"/{d}" for d in den)
 
 
+def read_text_file(path, what: str) -> str:
+    """The text of a UTF-8 file (``what`` names it in errors), newlines kept as written.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    what : str
+        What the file is, for errors (``"profile"``).
+
+    Returns
+    -------
+    str
+        Its content.
+
+    Raises
+    ------
+    ConfigError
+        When the file cannot be read or is not UTF-8.
+    """
+    from pathlib import Path
+
+    from smoothride.errors import ConfigError
+
+    path = Path(path)
+    try:
+        with path.open(newline="") as fh:
+            return fh.read()
+    except OSError as exc:
+        raise ConfigError(f"{what} {path}: cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{what} {path}: not UTF-8 text") from None
+
+
+def csv_rows(text: str, what: str, source) -> list[list[str]]:
+    """Rows of CSV text with a header and at least two rows of two columns.
+
+    Parameters
+    ----------
+    text : str
+        The CSV's content.
+    what : str
+        What it is, for errors (``"profile"``).
+    source : str or path-like
+        Where it came from (a path, an uploaded file's name), for errors.
+
+    Returns
+    -------
+    list of list of str
+        Every row, the header first.
+
+    Raises
+    ------
+    ConfigError
+        When it is too short.
+    """
+    import csv
+    import io
+
+    from smoothride.errors import ConfigError
+
+    rows = list(csv.reader(io.StringIO(text, newline="")))
+    if len(rows) < 3 or len(rows[0]) < 2:
+        raise ConfigError(f"{what} {source}: needs a header and at least two rows of two columns")
+    return rows
+
+
 def read_csv_rows(path, what: str) -> list[list[str]]:
-    """Rows of a CSV with a header and at least two rows of two columns (``what`` names it in errors).
+    """Rows of a CSV file with a header and at least two rows of two columns (``what`` names it in errors).
 
     Parameters
     ----------
@@ -249,19 +316,6 @@ def read_csv_rows(path, what: str) -> list[list[str]]:
     ConfigError
         When the file cannot be read, is not UTF-8 or is too short.
     """
-    import csv
     from pathlib import Path
 
-    from smoothride.errors import ConfigError
-
-    path = Path(path)
-    try:
-        with path.open(newline="") as fh:
-            rows = list(csv.reader(fh))
-    except OSError as exc:
-        raise ConfigError(f"{what} {path}: cannot read ({exc.strerror})") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"{what} {path}: not UTF-8 text") from None
-    if len(rows) < 3 or len(rows[0]) < 2:
-        raise ConfigError(f"{what} {path}: needs a header and at least two rows of two columns")
-    return rows
+    return csv_rows(read_text_file(path, what), what, Path(path))

@@ -34,6 +34,9 @@ from smoothride.vehicles import QuarterCar
 #: the road whose matched point is each concept's ``tuned_parameters``
 DESIGN_ROAD = "iso8608:C"
 DESIGN_SPEED_KM_H = 80.0
+#: the names :func:`benchmark_car` gives the shipped cars (a car file's name is its path)
+THESIS_CAR_NAME = "the thesis's medium car (Chapter II), reference shock #3"
+MODERN_CAR_NAME = "the modern car (MATLAB's active-suspension example)"
 #: the fields of a front point in ``--json`` (issue 17), then the others
 POINT_FIELDS = ("comfort_weighted_rms", "vibration_dose_value", "rms_jerk", "tire_load_ratio", "peak_travel")
 
@@ -135,7 +138,7 @@ def benchmark_car(source: str | os.PathLike | None = None) -> tuple[QuarterCar, 
     from smoothride.presets import thesis_car
 
     if source is None or str(source) == "thesis":
-        return with_lift(thesis_car(3)), "the thesis's medium car (Chapter II), reference shock #3"
+        return with_lift(thesis_car(3)), THESIS_CAR_NAME
     path = modern_car_path() if str(source) == "modern" else Path(source)
     table, dampers = load_config(path)
     base = thesis_car(3)
@@ -143,8 +146,45 @@ def benchmark_car(source: str | os.PathLike | None = None) -> tuple[QuarterCar, 
     car = base if table is None else vehicle_from_table(table, base.damper, "vehicle")
     if damper is None:
         damper = LinearDamper(0.3 * critical_damping(car))
-    name = "the modern car (MATLAB's active-suspension example)" if str(source) == "modern" else str(path)
+    name = MODERN_CAR_NAME if str(source) == "modern" else str(path)
     return with_lift(car.with_damper(damper)), name
+
+
+def document_car(table: dict) -> QuarterCar:
+    """The car a benchmark document ran on, from its ``car`` table: the shipped car its name names
+    (``thesis``, ``modern``, or the names :func:`benchmark_car` gives them), else the car file at the
+    path it names, checked against the table's masses, rates and static tyre load.
+
+    Parameters
+    ----------
+    table : dict
+        The document's ``car`` (``name``, ``sprung_mass`` [kg], ``unsprung_mass`` [kg],
+        ``suspension_rate`` [N/m], ``tire_rate`` [N/m], ``static_tire_load`` [N]).
+
+    Returns
+    -------
+    QuarterCar
+        The car with its reference damper, as :func:`benchmark_car` builds it.
+
+    Raises
+    ------
+    ConfigError
+        When the car file cannot be read, or its car is not the one of the table.
+    """
+    from smoothride.errors import ConfigError
+
+    name = str(table.get("name") or "thesis")
+    source = {THESIS_CAR_NAME: "thesis", MODERN_CAR_NAME: "modern"}.get(name, name)
+    try:
+        car, _ = benchmark_car(source)
+    except ConfigError as exc:
+        raise ConfigError(f"benchmark car {name!r}: {exc} (the time responses need the car file the benchmark "
+                          f"ran on)") from None
+    for key in ("sprung_mass", "unsprung_mass", "suspension_rate", "tire_rate", "static_tire_load"):
+        if key in table and not math.isclose(float(table[key]), getattr(car, key), rel_tol=1e-9):
+            raise ConfigError(f"benchmark car {name!r}: car.{key} = {table[key]!r} but the car file gives "
+                              f"{getattr(car, key)!r}: it is not the car the benchmark ran on")
+    return car
 
 
 def _map(executor, function: Callable, jobs: list) -> list:

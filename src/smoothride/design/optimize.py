@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -90,7 +91,7 @@ def _peak(summary) -> float:
 
 
 def optimize_design(base: ValveDesign, *, travel: float | None = None, seed: int = 0, maxiter: int = 25,
-                    popsize: int = 10) -> OptimizedDesign:
+                    popsize: int = 10, progress: Callable[[float], None] | None = None) -> OptimizedDesign:
     """Minimise peak step jerk over omega_n, Av_max/Ac, Ac (and r_max if ``travel`` is given).
 
     Parameters
@@ -103,6 +104,9 @@ def optimize_design(base: ValveDesign, *, travel: float | None = None, seed: int
         Seed of the differential evolution (results are reproducible).
     maxiter, popsize : int
         Differential-evolution settings.
+    progress : callable or None
+        Called with the share of the work done [-] after each generation (generations over
+        ``maxiter``; the search may converge before the last) and with 1.0 at the end.
 
     Returns
     -------
@@ -146,8 +150,17 @@ def optimize_design(base: ValveDesign, *, travel: float | None = None, seed: int
         bounds.append((0.2, 1.0))
         x0.append(1.0)
     x_start = np.clip(x0, [b[0] for b in bounds], [b[1] for b in bounds])
+    generations = {"n": 0}
+
+    def generation(x, convergence=None) -> None:  # scipy's (xk, convergence) form: every version >= 1.11
+        generations["n"] += 1
+        if progress is not None:
+            progress(min(1.0, generations["n"] / maxiter))
+
     differential_evolution(evaluate, bounds, x0=x_start, seed=seed, maxiter=maxiter, popsize=popsize,
-                           vectorized=True, updating="deferred", polish=False, tol=1e-3)
+                           vectorized=True, updating="deferred", polish=False, tol=1e-3, callback=generation)
+    if progress is not None:
+        progress(1.0)
     if not seen:  # nothing feasible found: return the equation design itself
         seen.append((_peak(base_step), np.asarray(x0, dtype=float), base_step.overshoot_percent, math.nan, math.inf))
     jerk, x, overshoot, energy_ratio, _ = min(seen, key=lambda item: item[0])

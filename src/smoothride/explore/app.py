@@ -68,8 +68,10 @@ def warm_up(bench: Workbench) -> None:
     import matplotlib.figure  # noqa: F401 - imported here, not in a callback: see below
     import scipy.optimize  # noqa: F401
 
+    import smoothride.benchmark.run
     import smoothride.comfort.ride
-    import smoothride.design.optimize  # noqa: F401
+    import smoothride.design.optimize
+    import smoothride.report.text  # noqa: F401
     from smoothride.explore.state import DesignChoice, ride
     from smoothride.roads import Step
 

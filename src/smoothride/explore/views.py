@@ -12,10 +12,14 @@ import html
 import io
 import time
 from dataclasses import replace
+from functools import partial
 from typing import cast
 
 import panel as pn
-from bokeh.models import ColumnDataSource, Range1d
+from bokeh.models import ColumnDataSource, Range1d, TapTool
+from bokeh.models.annotations import Title
+from bokeh.models.renderers import DataRenderer
+from bokeh.palettes import Category10_10
 from bokeh.plotting import figure
 from panel.viewable import Viewable
 
@@ -52,6 +56,23 @@ def _table_html(header: tuple, rows: list) -> str:
             f"<tbody>{body}</tbody></table>")
 
 
+async def _with_progress(work, bar, status=None):
+    """``work(report)`` in a worker thread, its ``report(share, line=None)`` shown on ``bar`` (0-100) and
+    ``status`` from this session's event loop, polled every 0.2 s; returns what ``work`` returns."""
+    shared: dict = {"share": 0.0, "line": None}
+
+    def report(share: float, line: str | None = None) -> None:  # runs in the worker thread: no Panel here
+        shared["share"], shared["line"] = share, line
+
+    future = asyncio.get_running_loop().run_in_executor(None, lambda: work(report))
+    while not future.done():
+        await asyncio.wait([future], timeout=0.2)
+        bar.value = round(100 * shared["share"])
+        if status is not None and shared["line"]:
+            status.object = html.escape(shared["line"])
+    return future.result()
+
+
 class Explorer:
     """One session of the explorer: its controls, views and the state behind them.
 
@@ -78,6 +99,7 @@ class Explorer:
         self._build_design_controls()
         self._build_response_controls()
         self._build_figures()
+        self._build_concepts()
         # fixed sizes: new text in a pane of the same size needs no new layout in the browser
         rows = len(self._equation.rows())
         self.sheet = pn.pane.HTML("", css_classes=["sr-sheet"], sizing_mode="stretch_width", height=28 + 20 * rows)
@@ -108,13 +130,14 @@ class Explorer:
         self.step = pn.widgets.TextInput(**_label("design step s_t"), value="1 in", css_classes=["sr-step"],
                                          sizing_mode="stretch_width")
         self.messages = {key: _message_pane(f"sr-message-{key}")
-                         for key in ("wn", "ratio", "ac", "travel", "mass", "step", "input", "optimise")}
+                         for key in ("wn", "ratio", "ac", "travel", "mass", "step", "input", "optimise", "concepts")}
         self.reset = pn.widgets.Button(**_label("reset to the equation design"), css_classes=["sr-reset"],
                                        sizing_mode="stretch_width")
         self.optimise = pn.widgets.Button(**_label("optimise by full simulation"), **_colour("primary"),
                                           css_classes=["sr-optimise"], sizing_mode="stretch_width")
         self.progress = pn.indicators.Progress(active=False, value=0, max=100, visible=False,
                                                sizing_mode="stretch_width", css_classes=["sr-progress"])
+
         def on_ratio(event) -> None:
             if self._live(event):
                 self._on_design("ratio")
@@ -192,6 +215,191 @@ class Explorer:
             self.figures[signal] = fig
         self.x_range = x_range
 
+    def _build_concepts(self) -> None:
+        """The Concepts view's widgets: the benchmark's source (upload, compute), the road selector, the
+        fronts plot (a tap picks a point), the picked point's response plots and tables."""
+        self.results: state.BenchmarkResults | None = None
+        self.bench_upload = pn.widgets.FileInput(accept=".json,application/json", multiple=False,
+                                                 css_classes=["sr-benchmark-upload"])
+        self.bench_compute = pn.widgets.Button(**_label("compute a --quick benchmark here (about a minute)"),
+                                               css_classes=["sr-benchmark-compute"])
+        self.bench_progress = pn.indicators.Progress(value=0, max=100, visible=False, sizing_mode="stretch_width",
+                                                     css_classes=["sr-benchmark-progress"])
+        self.bench_status = pn.pane.HTML("", css_classes=["sr-benchmark-status"], sizing_mode="stretch_width",
+                                         styles={"font-size": "12px", "color": "#333"})
+        self.road_case = pn.widgets.Select(**_label("road case"), options={}, css_classes=["sr-road-case"], width=320)
+        self.concept_seed = pn.widgets.Select(**_label("seed"), options=[0], visible=False,
+                                              css_classes=["sr-concept-seed"], width=100)
+        # one renderer per concept (a legend entry and a colour each, fixed across benchmarks)
+        names = state.concept_names()
+        self._concept_colours = {name: Category10_10[i % 10] for i, name in enumerate(names)}
+        self.front_sources = {name: ColumnDataSource({"point": [], "tire_load_ratio": [], "comfort": [],
+                                                      "peak_travel": []}, name=f"front:{name}") for name in names}
+        self.reference_point = ColumnDataSource({"x": [], "y": []}, name="concepts:reference")
+        fig = figure(height=420, sizing_mode="stretch_width", title="Pareto fronts: pick a point",
+                     x_axis_label="r.m.s. dynamic tyre load / static load [-]", y_axis_label="comfort",
+                     tools="pan,wheel_zoom,box_zoom,reset,save", name="figure:fronts", output_backend="canvas")
+        dots: list[DataRenderer] = []
+        for name, source in self.front_sources.items():
+            colour = self._concept_colours[name]
+            fig.line("tire_load_ratio", "comfort", source=source, color=colour, line_width=1.0, alpha=0.5,
+                     legend_label=name)
+            dots.append(fig.scatter("tire_load_ratio", "comfort", source=source, color=colour, size=10,
+                                    legend_label=name, selection_line_color="black", nonselection_alpha=0.45))
+            source.selected.on_change("indices", partial(self._on_pick, name))
+        fig.scatter("x", "y", source=self.reference_point, marker="star", size=16, color="black",
+                    legend_label="reference damper")
+        fig.add_tools(TapTool(renderers=dots))
+        fig.legend.label_text_font_size = "9pt"
+        fig.legend.click_policy = "hide"
+        fig.add_layout(fig.legend[0], "right")  # beside the plot: no point hidden under it
+        self.fronts_figure = fig
+        self.concept_sources = {name: ColumnDataSource({"t": [], **{k: [] for k in state.CONCEPT_SIGNALS}},
+                                                       name=f"concept:{name}") for name in ("tuned", "reference")}
+        x_range = Range1d(start=0.0, end=1.0)
+        self.concept_figures = []
+        for signal, label in state.CONCEPT_SIGNALS.items():
+            f = figure(height=220, sizing_mode="stretch_width", x_range=x_range, title=label, x_axis_label="time [s]",
+                       y_axis_label=label, tools="pan,wheel_zoom,box_zoom,reset,save", name=f"figure:concept:{signal}",
+                       output_backend="canvas")
+            f.line("t", signal, source=self.concept_sources["reference"], color="#7f8c8d", line_width=1.0,
+                   legend_label="reference damper")
+            f.line("t", signal, source=self.concept_sources["tuned"], color="#c0392b", line_width=1.6,
+                   legend_label="picked concept")
+            f.legend.location = "top_right"
+            f.legend.label_text_font_size = "9pt"
+            self.concept_figures.append(f)
+        self.concept_x_range = x_range
+        self.concept_title = pn.pane.HTML("<small>Pick a point on a front to see its time response.</small>",
+                                          css_classes=["sr-concept-title"], sizing_mode="stretch_width")
+        self.concept_parameters = pn.pane.HTML("", css_classes=["sr-concept-parameters"], width=380)
+        self.concept_measures = pn.pane.HTML("", css_classes=["sr-concept-measures"], width=420)
+        self._picked: tuple[str, int] | None = None
+        self.bench_upload.param.watch(self._on_benchmark_upload, ["value", "filename"])
+        self.bench_compute.on_click(self._on_benchmark_compute)
+        self.road_case.param.watch(lambda e: self._show_fronts(), "value")
+        self.concept_seed.param.watch(lambda e: self._show_pick(), "value")
+        if self.bench.benchmark is not None:
+            self._show_benchmark(self.bench.benchmark)
+
+    def _show_benchmark(self, results: state.BenchmarkResults) -> None:
+        """Show ``results``: its roads in the selector, the first road's fronts."""
+        self.results = results
+        roads = results.roads()
+        unknown = [c for c in results.concepts if c not in self.front_sources]
+        self.bench_status.object = html.escape(
+            f"benchmark: {results.source}; car: {results.document['car'].get('name', '?')}; {len(roads)} road cases"
+            + (f"; not shown (concepts this version does not know): {', '.join(unknown)}" if unknown else ""))
+        self._quiet = True
+        try:
+            self.road_case.options = roads
+            self.road_case.value = next(iter(roads.values()), None)
+        finally:
+            self._quiet = False
+        self._show_fronts()
+
+    def _show_fronts(self) -> None:
+        """The fronts of the selected road case; the picked point and its response cleared."""
+        if self._quiet or self.results is None or self.road_case.value is None:
+            return
+        key = self.road_case.value
+        self.messages["concepts"].object = ""
+        fronts = self.results.front_columns(key)
+        reference = self.results.reference_point(key)
+        seeds = self.results.road(key).get("seeds", [0])
+        _, label = self.results.comfort(key)
+        with pn.io.hold():
+            for name, source in self.front_sources.items():
+                source.selected.indices = []
+                source.data = fronts.get(name, {k: [] for k in source.data})
+            self.reference_point.data = {"x": [reference[0]] if reference else [],
+                                         "y": [reference[1]] if reference else []}
+            self.fronts_figure.yaxis.axis_label = label
+            cast(Title, self.fronts_figure.title).text = f"Pareto fronts on {key}: pick a point"
+            self._quiet = True
+            try:
+                self.concept_seed.options = list(seeds)
+                self.concept_seed.value = seeds[0]
+                self.concept_seed.visible = len(seeds) > 1
+            finally:
+                self._quiet = False
+            self._picked = None
+            for source in self.concept_sources.values():
+                source.data = {"t": [], **{k: [] for k in state.CONCEPT_SIGNALS}}
+            self.concept_title.object = "<small>Pick a point on a front to see its time response.</small>"
+            self.concept_parameters.object = self.concept_measures.object = ""
+
+    def _on_pick(self, concept: str, attr: str, old: list, indices: list) -> None:
+        """A point of ``concept`` picked on the fronts plot (Bokeh's tap selection, ``indices`` the rows picked);
+        the others unselected."""
+        if not indices or self._quiet:
+            return
+        self._picked = (concept, int(self.front_sources[concept].data["point"][indices[0]]))
+        self._quiet = True
+        try:
+            for name, source in self.front_sources.items():
+                if name != concept:
+                    source.selected.indices = []
+        finally:
+            self._quiet = False
+        self._show_pick()
+
+    def _show_pick(self) -> None:
+        """Re-simulate the picked point on its road and seed; show its response and tables."""
+        if self._quiet or self.results is None or self._picked is None:
+            return
+        concept, index = self._picked
+        key = self.road_case.value
+        self.messages["concepts"].object = ""
+        try:
+            run = state.concept_run(self.results, key, concept, index, self.concept_seed.value)
+            point = self.results.point(key, concept, index)
+        except Exception as exc:  # noqa: BLE001 - one line beside the view
+            self.messages["concepts"].object = html.escape(state.one_line(exc))
+            return
+        measure, label = self.results.comfort(key)
+        with pn.io.hold():
+            self.concept_sources["tuned"].data = state.plotted_columns(run.response, signals=state.CONCEPT_SIGNALS)
+            self.concept_sources["reference"].data = state.plotted_columns(run.reference,
+                                                                           signals=state.CONCEPT_SIGNALS)
+            self.concept_x_range.start, self.concept_x_range.end = 0.0, float(run.response.time[-1])
+            self.concept_title.object = html.escape(
+                f"{concept}, front point {index} on {key}, seed {run.seed}: {label.split(' [')[0]} of this run "
+                f"{getattr(run.measures, measure):.4g} (the benchmark's mean over the seeds: "
+                f"{state.format_metric(float(point[measure]))})")
+            self.concept_parameters.object = ("<b>Tuned parameters</b>" + _table_html(
+                ("parameter", "value", "SI unit"), self.results.parameter_rows(concept, point)))
+            self.concept_measures.object = ("<b>Benchmark measures (mean over the seeds)</b>" + _table_html(
+                ("measure", "value", "SI unit"), self.results.measure_rows(point)))
+
+    def _on_benchmark_upload(self, *events) -> None:
+        if self.bench_upload.value is None and self.bench_upload.filename is None:
+            return
+        self.messages["concepts"].object = ""
+        try:
+            results = state.BenchmarkResults.from_upload(self.bench_upload.value,
+                                                         self.bench_upload.filename or "benchmark.json")
+        except Exception as exc:  # noqa: BLE001 - the user's file: one line, no traceback
+            self.messages["concepts"].object = html.escape(state.one_line(exc))
+            return
+        self._show_benchmark(results)
+
+    async def _on_benchmark_compute(self, event) -> None:
+        self.bench_compute.disabled = True
+        self.bench_progress.value, self.bench_progress.visible = 0, True
+        self.messages["concepts"].object = ""
+        self.bench_status.object = "running the quick benchmark: the reference damper on every road ..."
+        try:
+            results = await _with_progress(lambda report: state.compute_benchmark(self.bench.path, progress=report),
+                                           self.bench_progress, self.bench_status)
+        except Exception as exc:  # noqa: BLE001 - shown as one line
+            self.messages["concepts"].object = html.escape(state.one_line(exc))
+            return
+        finally:
+            self.bench_compute.disabled = False
+            self.bench_progress.visible = False
+        self._show_benchmark(results)
+
     # ---- events --------------------------------------------------------------------------------
     def _live(self, event) -> bool:
         """Whether a slider's event should recompute: every move (``value``) on the step and the bump,
@@ -229,14 +437,13 @@ class Explorer:
         self.refresh()
 
     def _on_upload(self, event) -> None:
-        data = self.upload.value
-        if not data:
-            return
-        try:
-            self.profile = state.profile_from_upload(data, self.upload.filename or "upload.csv",
-                                                     self.inputs["road_speed"].value)
-            self.profile_note.object = (f"{html.escape(self.upload.filename or 'upload.csv')}: "
-                                        f"{self.profile.times.size} samples, {self.profile.end_time:.3g} s")
+        if self.upload.value is None and self.upload.filename is None:
+            return  # cleared, nothing chosen
+        name = self.upload.filename or "upload.csv"
+        try:  # an empty file comes as no value: profile_from_upload gives it the message of a short file
+            self.profile = state.profile_from_upload(self.upload.value, name, self.inputs["road_speed"].value)
+            self.profile_note.object = (f"{html.escape(name)}: {self.profile.times.size} samples, "
+                                        f"{self.profile.end_time:.3g} s")
         except Exception as exc:  # noqa: BLE001 - any failure is the user's file: one line, no traceback
             self.profile = None
             self.profile_note.object = ""
@@ -254,13 +461,13 @@ class Explorer:
         if choice is None:
             return
         self.optimise.disabled = True
-        self.progress.visible, self.progress.active = True, True
+        self.progress.value, self.progress.visible, self.progress.active = 0, True, True
         self.messages["optimise"].object = "optimising omega_n, Av_max/Ac and Ac by differential evolution ..."
         self.messages["optimise"].styles = {"color": "#333", "font-size": "12px"}
         try:
             base, _ = self.bench.design(choice)
-            loop = asyncio.get_running_loop()
-            result = await loop.run_in_executor(None, lambda: optimize_design(base, travel=choice.travel, seed=0))
+            result = await _with_progress(
+                lambda report: optimize_design(base, travel=choice.travel, seed=0, progress=report), self.progress)
         except Exception as exc:  # noqa: BLE001 - shown as one line
             self.messages["optimise"].styles = {"color": "#b00020", "font-size": "12px"}
             self.messages["optimise"].object = html.escape(state.one_line(exc))
@@ -288,7 +495,7 @@ class Explorer:
     def _choice(self) -> DesignChoice | None:
         """The design controls read as a :class:`DesignChoice`, or ``None`` after showing what is wrong."""
         for pane in self.messages.values():
-            if pane is not self.messages["optimise"] and pane is not self.messages["input"]:
+            if pane not in (self.messages["optimise"], self.messages["input"], self.messages["concepts"]):
                 pane.object = ""
         fields: dict[str, float | None] = {}
         for key, text_widget, unit, label, name in (
@@ -422,18 +629,27 @@ class Explorer:
             self.metrics, sizing_mode="stretch_width", name="Response")
 
     def concepts_view(self) -> pn.Column:
-        """Concepts: a placeholder until the damper-concepts benchmark exists.
+        """Concepts: the damper-concepts benchmark's Pareto fronts; a picked point's time response and parameters.
 
         Returns
         -------
         panel.Column
-            The placeholder.
+            The view.
         """
-        return pn.Column(pn.pane.HTML(
-            "<h3>Concepts (not yet available)</h3><p class='sr-concepts'>The Pareto fronts of the damper-concepts "
-            "benchmark (every damper concept tuned at its best, side by side) appear here once the benchmark "
-            "results exist: <code>smoothride benchmark</code> is not built yet (issue 17). Picking a point will "
-            "show its time response and parameters.</p>"), sizing_mode="stretch_width", name="Concepts")
+        figures = pn.GridBox(*[pn.pane.Bokeh(f, sizing_mode="stretch_width") for f in self.concept_figures],
+                             ncols=2, sizing_mode="stretch_width")
+        return pn.Column(
+            pn.pane.HTML("<h3 style='margin:4px 0'>Concepts</h3><p class='sr-concepts' style='font-size:13px'>"
+                         "The Pareto fronts of <code>smoothride benchmark</code>: every damper concept tuned on its "
+                         "own parameters, comfort (a_w, or VDV on the edge and pothole) against the r.m.s. tyre "
+                         "load, one colour per concept, the reference damper a star. Open the "
+                         "<code>benchmark.json</code> of <code>smoothride benchmark --out DIR</code> (or start with "
+                         "<code>smoothride explore --benchmark DIR/benchmark.json</code>), or compute a quick one "
+                         "here. Pick a point: its damper is simulated again on that road.</p>"),
+            pn.Row(self.bench_upload, self.bench_compute), self.bench_progress, self.bench_status,
+            self.messages["concepts"], pn.Row(self.road_case, self.concept_seed),
+            pn.pane.Bokeh(self.fronts_figure, sizing_mode="stretch_width"), self.concept_title, figures,
+            pn.Row(self.concept_parameters, self.concept_measures), sizing_mode="stretch_width", name="Concepts")
 
     def export_view(self) -> pn.Column:
         """Export: the design as TOML for ``smoothride simulate``, the figures as PNG.

@@ -7,7 +7,9 @@ from smoothride.roads.inputs import (
     Sine,
     SquareBump,
     Step,
+    profile_from_text,
     read_profile_csv,
 )
 
-__all__ = ["Ramp", "Road", "SampledProfile", "Sine", "SquareBump", "Step", "read_profile_csv"]
+__all__ = ["Ramp", "Road", "SampledProfile", "Sine", "SquareBump", "Step", "profile_from_text",
+           "read_profile_csv"]

@@ -346,7 +346,8 @@ def read_profile_csv(path: str | Path, speed: float | None = None) -> SampledPro
     """Read a road profile CSV: a header, then two columns (time or distance, height).
 
     The header names the units, e.g. ``time [s],height [m]``, ``distance [ft],height [in]``
-    or ``t_s,z_mm``.  A distance column needs ``speed`` [m/s].
+    or ``t_s,z_mm``.  A distance column needs ``speed`` [m/s].  The text is read by
+    :func:`profile_from_text`.
 
     Parameters
     ----------
@@ -365,26 +366,65 @@ def read_profile_csv(path: str | Path, speed: float | None = None) -> SampledPro
     ConfigError
         When the file, a unit or a row cannot be read, or a distance profile comes without a speed.
     """
-    from smoothride.units import quantity, read_csv_rows
+    from smoothride.units import read_text_file
 
     path = Path(path)
-    rows = read_csv_rows(path, "profile")
-    (axis_name, axis_unit), (_, z_unit) = (_header_unit(h, path) for h in rows[0][:2])
+    return profile_from_text(read_text_file(path, "profile"), path, speed)
+
+
+def profile_from_text(text: str, source: str | Path, speed: float | str | None = None) -> SampledProfile:
+    """A road profile from the text of a profile CSV (the format of :func:`read_profile_csv`), in memory.
+
+    Every check and message of ``smoothride simulate --profile``: at least a header and two rows of two
+    columns, a unit named in each header, two numbers per row, units of the right dimension, a speed for
+    a distance profile.  :func:`read_profile_csv` reads a file with it, ``smoothride explore`` an upload.
+
+    Parameters
+    ----------
+    text : str
+        The CSV's content.
+    source : str or Path
+        Where it came from (its path, an uploaded file's name), for messages.
+    speed : float, str or None
+        Forward speed for a distance profile [m/s], or its text with units (``"20 mph"``, read as
+        ``--speed``; a blank text is no speed).
+
+    Returns
+    -------
+    SampledProfile
+        The profile in time, SI.
+
+    Raises
+    ------
+    ConfigError
+        When the text is too short, a unit or a row cannot be read, or a distance profile comes
+        without a speed.
+    ParameterError
+        When the speed's text does not parse, or the samples make no profile (times not increasing).
+    """
+    from smoothride.units import csv_rows, quantity
+
+    rows = csv_rows(text, "profile", source)
+    (axis_name, axis_unit), (_, z_unit) = (_header_unit(h, source) for h in rows[0][:2])
     try:
-        data = np.array([[float(r[0]), float(r[1])] for r in rows[1:] if r], dtype=float)
+        data = np.array([[float(r[0]), float(r[1])] for r in rows[1:] if r], dtype=float).reshape(-1, 2)
     except (ValueError, IndexError):
-        raise ConfigError(f"profile {path}: every row needs two numbers") from None
+        raise ConfigError(f"profile {source}: every row needs two numbers") from None
+    if data.shape[0] == 0:  # only blank rows after the header
+        raise ConfigError(f"profile {source}: needs a header and at least two rows of two columns")
     z = data[:, 1] * quantity(f"1 {z_unit}", "m", f"profile height unit {z_unit!r}")
     if axis_name.startswith(("t", "time")):
         t = data[:, 0] * quantity(f"1 {axis_unit}", "s", f"profile time unit {axis_unit!r}")
         return SampledProfile(t, z)
+    if isinstance(speed, str):
+        speed = quantity(speed, "m/s", "--speed") if speed.strip() else None
     if speed is None:
-        raise ConfigError(f"profile {path} is given against distance: a speed is needed")
+        raise ConfigError(f"profile {source} is given against distance: a speed is needed")
     x = data[:, 0] * quantity(f"1 {axis_unit}", "m", f"profile distance unit {axis_unit!r}")
     return SampledProfile.from_distance(x, z, speed)
 
 
-def _header_unit(header: str, path: Path) -> tuple[str, str]:
+def _header_unit(header: str, path: str | Path) -> tuple[str, str]:
     """(name, unit) of a profile column header; the unit must be named."""
     from smoothride.units import header_unit
 

@@ -114,6 +114,16 @@ max_coefficient = "3000 N*s/m"
 """
 
 
+ORIFICE_TOML = """
+[dampers.shock2]
+type = "orifice"
+piston_area = "1 in^2"
+orifice_area = "0.008 in^2"
+viscous_coefficient = "0.1 lbf*s/in"
+bernoulli_coefficient = "0.0001 lbf*s^2/in^2"
+"""
+
+
 def test_cli_json_fields_and_report(tmp_path):
     toml = tmp_path / "car.toml"
     toml.write_text(CAR_TOML)
@@ -129,9 +139,26 @@ def test_cli_json_fields_and_report(tmp_path):
     assert doc["dampers"]["linear"]["method"] == "closed_form"
     sky = doc["dampers"]["sky"]
     assert sky["method"] == "stepped_sine" and "coherence_travel" in sky["random_road"]
+    assert {"stepped_sine", "random_road", "verdict"} == set(sky["estimates"])
+    assert "describing function" in sky["estimates"]["stepped_sine"] and sky["theory"] is None
+    assert len(sky["distortion"]) == 3 and "disagreement" in sky
     assert {p.name for p in out.iterdir()} >= {"transmissibility.png", "transmissibility.json", "report.html"}
     page = (out / "report.html").read_text()
-    assert "data:image/png;base64," in page and "sky" in page
+    assert "data:image/png;base64," in page and "sky" in page and "different linearisations" in page
+
+
+def test_cli_json_states_the_theory_of_an_orifice_damper(tmp_path):
+    """The verdict on a Bernoulli damper: each estimate's own linearisation, and the difference
+    the two theories predict beside the difference measured."""
+    toml = tmp_path / "car.toml"
+    toml.write_text(ORIFICE_TOML)
+    proc = run_cli("transmissibility", toml, "--band", "2:4", "--points", "2", "--json")
+    assert proc.exit_code == 0, proc.stderr
+    entry = json.loads(proc.stdout)["dampers"]["shock2"]
+    theory = entry["theory"]
+    assert len(theory["describing_function"]["damping"]) == 2 and theory["statistical_linearization"]["damping"] > 0
+    assert theory["predicted_disagreement"] > 0.05 and entry["disagreement"] > 0.05
+    assert theory["stepped_sine_error"] < 0.03 and "statistical linearisation" in entry["estimates"]["verdict"]
 
 
 def test_cli_unknown_damper_is_one_line(tmp_path):

@@ -72,4 +72,6 @@ def transmissibility(vehicle, damper_names, band_text, points, road_class, speed
     for name, entry in doc["dampers"].items():
         peaks = ", ".join(f"{k} {max(entry[k]):.4g} {u}" for k, u in doc["units"].items())
         lines.append(f"  {name} ({entry['method'].replace('_', ' ')}): {peaks}")
+        if "estimates" in entry:
+            lines.append(f"    {entry['estimates']['verdict']}")
     click.echo("\n".join(lines))

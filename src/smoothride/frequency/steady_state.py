@@ -75,6 +75,9 @@ class SineResult:
         Energy the damper absorbed in the last cycle [J].
     max_valve_opening_fraction : float
         Largest r / r_max in the last cycle [-]; NaN without a valve.
+    velocity_distortion : float
+        Harmonic distortion of the relative velocity y' - x' in the last cycle
+        (:func:`harmonic_distortion`): what a describing function neglects [-].
     fundamentals : dict of str to complex
         The first harmonic c of each of :data:`FUNDAMENTAL_SIGNALS` over the last cycle, the
         signal being about Re(c exp(i omega t)) [its SI unit: m, m/s^2, m/s^3, N]; ``tire_load``
@@ -105,6 +108,7 @@ class SineResult:
     mean_damper_force: float
     energy_per_cycle: float
     max_valve_opening_fraction: float
+    velocity_distortion: float
     fundamentals: dict = field(repr=False)
     cycles: int
     converged: bool
@@ -310,6 +314,27 @@ def sine_steady_state(car: QuarterCar, amplitude: float, angular_frequency: floa
     return _measure(car, d, w, response, out, measures[-1], done, converged, change, remaining, dt)
 
 
+def harmonic_distortion(cycle) -> float:
+    """Harmonic distortion of one period of a signal: the r.m.s. of its harmonics 2, 3, ... over
+    its fundamental's amplitude.
+
+    Parameters
+    ----------
+    cycle : array_like
+        One period, evenly sampled, the last sample (the period's end) left out [any unit].
+
+    Returns
+    -------
+    float
+        sqrt(sum_{k >= 2} |c_k|^2) / |c_1| [-], c_k the k-th Fourier coefficient (the mean left
+        out); 0 for a pure sine.
+    """
+    c = np.abs(np.fft.rfft(np.asarray(cycle, dtype=float)))
+    if c.size < 3 or c[1] == 0.0:
+        raise ParameterError("the cycle needs at least 4 samples and a nonzero fundamental")
+    return float(math.sqrt(np.sum(c[2:] ** 2)) / c[1])
+
+
 def remaining_change(previous: float, change: float) -> float:
     """What the cycles after this one would still change, if the changes keep falling
     geometrically: change rho / (1 - rho), rho = change / previous [-].
@@ -366,6 +391,7 @@ def _measure(car, d, w, response, out, row, cycles, converged, change, remaining
         mean_damper_force=float(np.mean(out[:-1, L.O_FORCE])),
         energy_per_cycle=float(row[9]),
         max_valve_opening_fraction=fraction,
+        velocity_distortion=harmonic_distortion(response["relative_velocity"][:-1]),
         fundamentals=fundamentals,
         cycles=cycles,
         converged=converged,

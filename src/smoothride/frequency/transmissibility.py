@@ -30,6 +30,7 @@ from smoothride.dampers import (
 )
 from smoothride.design.equations import damper_energy_per_cycle
 from smoothride.errors import ParameterError
+from smoothride.frequency.equivalent import quarter_car_gains
 from smoothride.frequency.steady_state import sine_steady_state
 from smoothride.validation import positive
 from smoothride.vehicles import QuarterCar
@@ -120,28 +121,17 @@ def closed_form(car: QuarterCar, frequency) -> dict[str, np.ndarray]:
 
     Notes
     -----
-    With the damper branch's admittance Y (F = Y (y' - x')) and D = k + j omega Y, eqs. 2.1-2.2
-    at z = exp(j omega t) are::
-
-        [-omega^2 m1 + D,   -D                 ] [X]   [0 ]
-        [-D,                -omega^2 m2 + D + Kt] [Y] = [Kt]
-
-    so X = D Kt / det, Y = (D - omega^2 m1) Kt / det; acceleration -omega^2 X, jerk
-    -j omega^3 X, travel Y - X, tire load Kt (1 - Y).
+    :func:`smoothride.frequency.equivalent.quarter_car_gains` with the damper branch's admittance
+    Y (F = Y (y' - x')).
     """
     if not is_linear(car):
         raise ParameterError(f"the closed form needs a linear damper on a tire that cannot lift, got "
                              f"{type(car.damper).__name__}{' with tire_can_lift' if car.tire_can_lift else ''}")
     f = np.asarray(frequency, dtype=float)
     w = 2.0 * math.pi * f
-    m1, m2, k, kt = car.sprung_mass, car.unsprung_mass, car.suspension_rate, car.tire_rate
     admittance = _linear_admittance(car.damper, w)
     assert admittance is not None  # is_linear(car), above
-    d = k + 1j * w * admittance
-    a11, a22 = -w**2 * m1 + d, -w**2 * m2 + d + kt
-    det = a11 * a22 - d * d
-    x, y = d * kt / det, a11 * kt / det
-    return {"body_acceleration": -w**2 * x, "body_jerk": -1j * w**3 * x, "travel": y - x, "tire_load": kt * (1.0 - y)}
+    return quarter_car_gains(car.sprung_mass, car.unsprung_mass, car.suspension_rate, car.tire_rate, admittance, w)
 
 
 def equivalent_linear_damper(damper: OrificeDamper, amplitude: float, angular_frequency: float) -> LinearDamper:
@@ -171,10 +161,31 @@ def equivalent_linear_damper(damper: OrificeDamper, amplitude: float, angular_fr
     return LinearDamper(coefficient=float(energy / (math.pi * d**2 * w)))
 
 
+def iso_road_velocity_psd(road_class: str, speed: float) -> float:
+    """One-sided PSD of the velocity z' of an ISO 8608 road met at ``speed``, flat in frequency
+    (waviness 2) [m^2/s^2 per Hz].
+
+    Parameters
+    ----------
+    road_class : str
+        "A" to "H".
+    speed : float
+        v [m/s].
+
+    Returns
+    -------
+    float
+        G_z'(f) = 4 pi^2 Gd(n0) n0^2 v [m^2/s^2 per Hz].
+    """
+    from smoothride.roads.iso8608 import REFERENCE_SPATIAL_FREQUENCY, class_reference_psd
+
+    return 4.0 * math.pi**2 * class_reference_psd(road_class) * REFERENCE_SPATIAL_FREQUENCY**2 * speed
+
+
 def iso_road_velocity(road_class: str, speed: float, band: tuple[float, float]) -> float:
     """R.m.s. road velocity of an ISO 8608 road met at ``speed`` over ``band`` [m/s].
 
-    With waviness 2 the road's velocity PSD in time is flat, 4 pi^2 Gd(n0) n0^2 v per Hz.
+    With waviness 2 the road's velocity PSD in time is flat (:func:`iso_road_velocity_psd`).
 
     Parameters
     ----------
@@ -190,10 +201,7 @@ def iso_road_velocity(road_class: str, speed: float, band: tuple[float, float]) 
     float
         The r.m.s. of z' over the band [m/s].
     """
-    from smoothride.roads.iso8608 import REFERENCE_SPATIAL_FREQUENCY, class_reference_psd
-
-    psd = 4.0 * math.pi**2 * class_reference_psd(road_class) * REFERENCE_SPATIAL_FREQUENCY**2 * speed
-    return math.sqrt(psd * (band[1] - band[0]))
+    return math.sqrt(iso_road_velocity_psd(road_class, speed) * (band[1] - band[0]))
 
 
 @dataclass(frozen=True)
@@ -268,20 +276,25 @@ def stepped_sine(car: QuarterCar, frequency, road_velocity: float, **options) ->
     Returns
     -------
     dict of str to ndarray
-        :data:`OUTPUTS`' complex gains per metre of road [1/s^2, 1/s^3, m/m, N/m], and
-        ``converged`` (bool per frequency).
+        :data:`OUTPUTS`' complex gains per metre of road [1/s^2, 1/s^3, m/m, N/m],
+        ``converged`` (bool per frequency) and ``distortion``, the relative velocity's harmonic
+        distortion in the measured cycle (:attr:`~smoothride.frequency.steady_state.SineResult.velocity_distortion`:
+        what the describing function neglects) [-].
     """
     v0 = positive("road_velocity", road_velocity, "m/s")
     f = np.atleast_1d(np.asarray(frequency, dtype=float))
     out = {name: np.empty(f.shape, dtype=complex) for name in OUTPUTS}
     converged = np.empty(f.shape, dtype=bool)
+    distortion = np.empty(f.shape)
     for i, fi in enumerate(f):
         w = 2.0 * math.pi * fi
         r = sine_steady_state(car, v0 / w, w, **options)
         for name, signal in _SIGNALS.items():
             out[name][i] = r.gain(signal)
         converged[i] = r.converged
+        distortion[i] = r.velocity_distortion
     out["converged"] = converged
+    out["distortion"] = distortion
     return out
 
 
@@ -304,8 +317,9 @@ def random_road_estimate(car: QuarterCar, frequency, test: RandomRoadTest = Rand
     Returns
     -------
     dict of str to ndarray
-        :data:`OUTPUTS`' complex gains per metre of road [1/s^2, 1/s^3, m/m, N/m], and
-        ``coherence`` of each, keyed ``coherence_<output>`` [-].
+        :data:`OUTPUTS`' complex gains per metre of road [1/s^2, 1/s^3, m/m, N/m],
+        ``coherence`` of each, keyed ``coherence_<output>`` [-], and ``relative_velocity_rms``,
+        the r.m.s. of y' - x' over the record (a 0-d array) [m/s].
     """
     from scipy import signal as sps
 
@@ -348,7 +362,22 @@ def random_road_estimate(car: QuarterCar, frequency, test: RandomRoadTest = Rand
         coh = np.abs(pzy) ** 2 / (pzz * pyy)
         out[name] = np.interp(f, fw, h.real) + 1j * np.interp(f, fw, h.imag)
         out[f"coherence_{name}"] = np.interp(f, fw, coh)
+    out["relative_velocity_rms"] = np.asarray(np.std(res["relative_velocity"][keep]))
     return out
+
+
+#: what each estimate of a nonlinear damper is: two different linearisations
+ESTIMATES = {
+    "stepped_sine": "describing function: the fundamental's gain of the steady response to one sine at a time "
+                    "(road velocity amplitude {road_velocity:.3g} m/s), a linearisation at that sine's amplitude, "
+                    "which changes with frequency",
+    "random_road": "best linear approximation (Welch's H1) at the level of an ISO 8608 class {road_class} road at "
+                   "{speed:g} m/s (r.m.s. road velocity {road_rms:.3g} m/s): a linearisation at the road's r.m.s., "
+                   "the same at every frequency",
+}
+#: the verdict on the two estimates of a nonlinear damper
+VERDICT = ("The two estimates are different linearisations of a nonlinear damper; they must agree only where it "
+           "is linear over its input (its linear limit, where both match the closed form within 2 %).")
 
 
 @dataclass(frozen=True)
@@ -372,6 +401,21 @@ class Transmissibility:
         (the sine converged, coherence >= :data:`COHERENCE_THRESHOLD`) [-]; NaN for a linear damper.
     converged : ndarray of bool
         Whether each stepped sine converged (all True for the closed form).
+    estimates : dict of str to str
+        For a nonlinear damper, which linearisation each estimate is (:data:`ESTIMATES`) and the
+        ``verdict`` (:data:`VERDICT`, with the theory's numbers where there is one).
+    theory : dict or None
+        For a damper with a :func:`~smoothride.frequency.equivalent.quadratic_law`, each
+        estimate's own theory: ``describing_function`` (``damping`` c_eq(f) [N s/m],
+        ``velocity_amplitude`` V0(f) [m/s] and the |gains|) and ``statistical_linearization``
+        (``damping`` [N s/m], ``velocity_rms`` [m/s] beside the random road's own
+        ``simulated_velocity_rms`` [m/s], |gains|);
+        ``predicted_disagreement``, the two theories' largest relative difference where both
+        estimates apply, beside the measured ``disagreement``; ``stepped_sine_error`` and
+        ``random_road_error``, each estimate's largest relative difference from its own theory
+        there [-].  ``None`` otherwise.
+    distortion : ndarray or None
+        The stepped sine's relative-velocity harmonic distortion per frequency [-].
     """
 
     frequency: np.ndarray
@@ -380,6 +424,9 @@ class Transmissibility:
     random_road: dict = field(default_factory=dict)
     disagreement: float = math.nan
     converged: np.ndarray | None = None
+    estimates: dict = field(default_factory=dict)
+    theory: dict | None = None
+    distortion: np.ndarray | None = None
 
     def as_dict(self) -> dict:
         """The JSON form: gains per output as lists, the method, units and the random-road estimate.
@@ -389,7 +436,7 @@ class Transmissibility:
         dict
             ``body_acceleration``, ``body_jerk``, ``travel``, ``tire_load`` (lists, SI per metre
             of road), ``method``, ``units``, and for estimated dampers ``random_road``,
-            ``disagreement`` and ``converged``.
+            ``disagreement``, ``converged``, ``distortion``, ``estimates`` and ``theory``.
         """
         doc: dict[str, Any] = {name: [float(g) for g in self.gains[name]] for name in OUTPUTS}
         doc["method"] = self.method
@@ -399,13 +446,84 @@ class Transmissibility:
             doc["disagreement"] = self.disagreement
             assert self.converged is not None  # every estimated record carries it (transmissibility())
             doc["converged"] = [bool(c) for c in self.converged]
+            assert self.distortion is not None
+            doc["distortion"] = [float(v) for v in self.distortion]
+            doc["estimates"] = dict(self.estimates)
+            doc["theory"] = _lists(self.theory)
         return doc
+
+
+def _lists(value):
+    """``value`` with its arrays as lists of floats (nested dicts kept)."""
+    if isinstance(value, dict):
+        return {k: _lists(v) for k, v in value.items()}
+    if isinstance(value, np.ndarray):
+        return [float(v) for v in value]
+    return float(value) if isinstance(value, (float, np.floating)) else value
+
+
+def _largest_difference(num: dict, den: dict, mask: dict) -> float:
+    """Largest | |num| / |den| - 1 | over the outputs, each where its ``mask`` holds; NaN if nowhere."""
+    worst = [float(np.max(np.abs(np.abs(num[k][m]) / np.abs(den[k][m]) - 1.0))) for k, m in mask.items() if np.any(m)]
+    return max(worst) if worst else math.nan
+
+
+def nonlinear_theory(car: QuarterCar, frequency, sine: dict, random_road: dict, mask: dict, road_velocity: float,
+                     road_velocity_psd: float, band: tuple[float, float]) -> dict | None:
+    """Each estimate of a quadratic damper against its own linearisation: the stepped sine
+    against the describing function, Welch's H1 against the statistical linearisation.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The car.
+    frequency : array_like
+        f [Hz].
+    sine : dict
+        :func:`stepped_sine`'s result.
+    random_road : dict
+        :func:`random_road_estimate`'s result.
+    mask : dict of str to ndarray of bool
+        Per output, where both estimates apply.
+    road_velocity : float
+        The stepped sine's road velocity amplitude [m/s].
+    road_velocity_psd : float
+        The random road's velocity PSD [m^2/s^2 per Hz].
+    band : (float, float)
+        The random road's band [Hz].
+
+    Returns
+    -------
+    dict or None
+        As :attr:`Transmissibility.theory`; ``None`` for a damper without a quadratic law.
+    """
+    from smoothride.frequency.equivalent import (
+        describing_function_equivalent,
+        quadratic_law,
+        statistical_linearization_equivalent,
+    )
+
+    if car.tire_can_lift or quadratic_law(car.damper) is None:
+        return None
+    df = describing_function_equivalent(car, frequency, road_velocity)
+    sl = statistical_linearization_equivalent(car, frequency, road_velocity_psd, band)
+    simulated = float(random_road["relative_velocity_rms"])
+    return {
+        "describing_function": {"damping": df.damping, "velocity_amplitude": df.velocity,
+                                **{k: np.abs(df.gains[k]) for k in OUTPUTS}},
+        "statistical_linearization": {"damping": sl.damping, "velocity_rms": sl.velocity,
+                                      "simulated_velocity_rms": simulated,
+                                      **{k: np.abs(sl.gains[k]) for k in OUTPUTS}},
+        "predicted_disagreement": _largest_difference(sl.gains, df.gains, mask),
+        "stepped_sine_error": _largest_difference(sine, df.gains, mask),
+        "random_road_error": _largest_difference(random_road, sl.gains, mask),
+    }
 
 
 def transmissibility(car: QuarterCar, frequency, test: RandomRoadTest = RandomRoadTest(),
                      road_velocity: float | None = None) -> Transmissibility:
     """The transmissibility of ``car``: exact for a linear damper, else by stepped sine and
-    random road.
+    random road, each beside its own linearisation's theory where there is one.
 
     Parameters
     ----------
@@ -422,7 +540,8 @@ def transmissibility(car: QuarterCar, frequency, test: RandomRoadTest = RandomRo
     Returns
     -------
     Transmissibility
-        Gains, method and, for a nonlinear damper, the random-road estimate and its agreement.
+        Gains, method and, for a nonlinear damper, the random-road estimate, the two estimates'
+        disagreement, what each is and, for a quadratic damper, the theory of each.
     """
     f = np.asarray(frequency, dtype=float)
     if is_linear(car):
@@ -430,20 +549,34 @@ def transmissibility(car: QuarterCar, frequency, test: RandomRoadTest = RandomRo
         return Transmissibility(f, {k: np.abs(v) for k, v in g.items()}, "closed_form",
                                 converged=np.ones(f.shape, dtype=bool))
     band = (0.5 * f.min(), 1.2 * f.max())
+    road_rms = iso_road_velocity(test.road_class, test.speed, band)
     if road_velocity is None:
-        road_velocity = math.sqrt(2.0) * iso_road_velocity(test.road_class, test.speed, band)
+        road_velocity = math.sqrt(2.0) * road_rms
     sine = stepped_sine(car, f, road_velocity)
     rand = random_road_estimate(car, f, test, band)
     both = sine["converged"].copy()
-    worst = 0.0
-    for name in OUTPUTS:
-        ok = both & (rand[f"coherence_{name}"] >= COHERENCE_THRESHOLD)
-        if np.any(ok):
-            worst = max(worst, float(np.max(np.abs(np.abs(rand[name][ok]) / np.abs(sine[name][ok]) - 1.0))))
+    mask = {name: both & (rand[f"coherence_{name}"] >= COHERENCE_THRESHOLD) for name in OUTPUTS}
+    worst = _largest_difference(rand, sine, mask)
+    theory = nonlinear_theory(car, f, sine, rand, mask, road_velocity,
+                              iso_road_velocity_psd(test.road_class, test.speed), band)
+    estimates = {k: v.format(road_velocity=road_velocity, road_class=test.road_class, speed=test.speed,
+                             road_rms=road_rms) for k, v in ESTIMATES.items()}
+    verdict = VERDICT
+    if theory is not None:
+        verdict += (f" Here they differ by up to {100 * worst:.1f} %, and the theories of the two linearisations "
+                    f"(describing function and Gaussian statistical linearisation of the Bernoulli force) by "
+                    f"{100 * theory['predicted_disagreement']:.1f} %; the stepped sine is within "
+                    f"{100 * theory['stepped_sine_error']:.1f} % of its describing function, the random road within "
+                    f"{100 * theory['random_road_error']:.1f} % of its statistical linearisation.")
+    else:
+        verdict += " This damper has no closed-form linearisation here (valve, switching law or friction)."
+    estimates["verdict"] = verdict
     return Transmissibility(
         f, {k: np.abs(sine[k]) for k in OUTPUTS}, "stepped_sine",
-        random_road={k: (np.abs(v) if not k.startswith("coherence") else v) for k, v in rand.items()},
-        disagreement=worst if np.any(both) else math.nan, converged=sine["converged"])
+        random_road={k: (np.abs(v) if not k.startswith("coherence") else v) for k, v in rand.items()
+                     if k != "relative_velocity_rms"},
+        disagreement=worst if np.any(both) else math.nan, converged=sine["converged"], estimates=estimates,
+        theory=theory, distortion=sine["distortion"])
 
 
 def default_cars() -> dict[str, QuarterCar]:

@@ -83,9 +83,12 @@ def write_transmissibility(out: Path, doc: dict) -> list[Path]:
         peaks = [f"{max(entry[k]):.4g}" for k in _PANELS]
         agreement = entry.get("disagreement")
         shown = "exact" if agreement is None else "n/a" if agreement != agreement else f"{100 * agreement:.1f} %"
-        rows.append([name, entry["method"].replace("_", " "), *peaks, shown])
+        theory = entry.get("theory")
+        predicted = "" if theory is None else f"{100 * theory['predicted_disagreement']:.1f} %"
+        rows.append([name, entry["method"].replace("_", " "), *peaks, shown, predicted])
     gains = [f"peak {title.lower()} gain [{label.split('[')[1]}" for title, label in _PANELS.values()]
-    header = ["damper", "method", *gains, "stepped sine vs random road"]
+    header = ["damper", "method", *gains, "stepped sine vs random road", "predicted by their linearisations"]
+    verdicts = {name: entry["estimates"]["verdict"] for name, entry in doc["dampers"].items() if "estimates" in entry}
     write_page(paths[2], "transmissibility.html.j2", title="smoothride transmissibility", header=header, rows=rows,
-               figures=[fig], band=f"{doc['frequency_hz'][0]:g}-{doc['frequency_hz'][-1]:g} Hz")
+               figures=[fig], verdicts=verdicts, band=f"{doc['frequency_hz'][0]:g}-{doc['frequency_hz'][-1]:g} Hz")
     return paths

@@ -144,6 +144,43 @@ class Summary:
         list of Summary
             One per row.
         """
+        col = cls.columns_from_metrics(met, final_road_height, valve_travel)
+        names = [f.name for f in fields(cls)]
+        columns = [col[name].tolist() for name in names[:-1]]  # Python floats; liftoff last
+        liftoff = col["liftoff"].tolist()
+        # filled in directly: a frozen dataclass's __init__ sets each of its 17 fields through
+        # object.__setattr__, which made building the summaries a tenth of a batch's time
+        summaries = []
+        for row in zip(*columns, liftoff, strict=True):
+            summary = object.__new__(cls)
+            summary.__dict__.update(zip(names, row))
+            summaries.append(summary)
+        return summaries
+
+    @classmethod
+    def columns_from_metrics(cls, met: np.ndarray, final_road_height: float,
+                             valve_travel: np.ndarray) -> dict[str, np.ndarray]:
+        """Every summary field of each row of the kernel's metrics ``met``, as columns.
+
+        The columns of :meth:`many_from_metrics`' summaries (the one place they are derived),
+        without making a summary per row.
+
+        Parameters
+        ----------
+        met : ndarray
+            The kernel's metrics, shape (n, N_METRICS), each column in its SI unit [as
+            :mod:`smoothride.kernel.layout` lists them].
+        final_road_height : float
+            The road's final height [m].
+        valve_travel : ndarray
+            Each case's r_max [m], NaN or 0 without a valve.
+
+        Returns
+        -------
+        dict of str to ndarray
+            Field name -> shape (n,) column, in the field order and the units of ``UNITS``
+            (``liftoff`` bool).
+        """
         n = met[:, L.M_N_SAMPLES]
         col = {name: met[:, i] for name, i in _METRIC_COLUMNS.items()}
         if math.isfinite(final_road_height) and final_road_height != 0.0:
@@ -160,17 +197,8 @@ class Summary:
         col["max_valve_opening"] = np.where(has_valve, met[:, L.M_MAX_R1], math.nan)
         col["max_valve_opening_fraction"] = np.where(
             has_valve, met[:, L.M_MAX_R1] / np.where(has_valve, travel, 1.0), math.nan)
-        names = [f.name for f in fields(cls)]
-        columns = [col[name].tolist() for name in names[:-1]]  # Python floats; liftoff last
-        liftoff = (met[:, L.M_LIFTOFF] > 0.0).tolist()
-        # filled in directly: a frozen dataclass's __init__ sets each of its 17 fields through
-        # object.__setattr__, which made building the summaries a tenth of a batch's time
-        summaries = []
-        for row in zip(*columns, liftoff, strict=True):
-            summary = object.__new__(cls)
-            summary.__dict__.update(zip(names, row))
-            summaries.append(summary)
-        return summaries
+        col["liftoff"] = met[:, L.M_LIFTOFF] > 0.0
+        return {f.name: col[f.name] for f in fields(cls)}
 
     def as_dict(self) -> dict[str, float | bool]:
         """Field name to value, SI.

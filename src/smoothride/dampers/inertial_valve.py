@@ -12,6 +12,48 @@ from smoothride.units import STANDARD_GRAVITY
 from smoothride.validation import finite, non_negative, positive
 
 
+def area_gain(max_area, max_opening):
+    """P = Av_max / r_max, the valve's area per unit opening (eq. 2.7) [m^2/m]; vectorised.
+
+    Parameters
+    ----------
+    max_area : numeric
+        Av_max [m^2].
+    max_opening : numeric
+        r_max [m].
+
+    Returns
+    -------
+    numeric
+        P [m^2/m].
+    """
+    return max_area / max_opening
+
+
+def threshold_acceleration(mass, preload_force, direction: int, gravity=STANDARD_GRAVITY):
+    """Wheel acceleration at which a closed valve starts to open (eq. 2.8 at r = r' = 0) [m/s^2]; vectorised.
+
+    Parameters
+    ----------
+    mass : numeric
+        Valve mass M [kg].
+    preload_force : numeric or None
+        f_i [N]; ``None`` balances the valve's weight (f_i = direction M g).
+    direction : int
+        +1 for the valve opened by upward acceleration, -1 for the mirror one.
+    gravity : numeric
+        g [m/s^2].
+
+    Returns
+    -------
+    numeric
+        (f_i - direction M g) / M [m/s^2]: the valve lifts off when direction * y'' exceeds it.
+    """
+    weight = mass * gravity
+    preload = weight * direction if preload_force is None else preload_force
+    return (preload - direction * weight) / mass
+
+
 @dataclass(frozen=True)
 class Valve:
     """An inertially controlled valve, eq. 2.8:
@@ -79,7 +121,7 @@ class Valve:
     @property
     def area_gain(self) -> float:
         """P = Av_max / r_max [m^2/m] (eq. 2.7)."""
-        return self.max_area / self.max_opening
+        return area_gain(self.max_area, self.max_opening)
 
     def threshold_acceleration(self, direction: int, gravity: float = STANDARD_GRAVITY) -> float:
         """Wheel acceleration [m/s^2] at which the closed valve starts to open.
@@ -99,9 +141,7 @@ class Valve:
         threshold : float
             The threshold acceleration [m/s^2].
         """
-        weight = self.mass * gravity
-        preload = weight * direction if self.preload_force is None else self.preload_force
-        return (preload - direction * weight) / self.mass
+        return threshold_acceleration(self.mass, self.preload_force, direction, gravity)
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,11 @@
 """The thesis's design equations for the inertial-valve damper (Chapter II, eqs. 2.13-2.18).
 
 Pure, vectorised functions of SI inputs (eq. 2.14 is dimensionless: A/Ac and omega_2 in
-rad/s).  :mod:`smoothride.design.procedure` chains them into a complete design.
+rad/s).  :mod:`smoothride.design.procedure` chains them into a complete design.  The valve's
+sizing squares omega_n as a product: ``x * x`` is rounded alike for a Python float and a numpy
+array, where ``x**2`` (the C library's pow for a float, numpy's square for an array) differs in
+the last bit for about one value in a thousand, so a study's cases sized column by column
+(:mod:`smoothride.studies.columns`) equal those sized one by one to the bit.
 """
 
 from __future__ import annotations
@@ -273,7 +277,7 @@ def valve_spring_and_damping(mass, natural_frequency, damping_ratio=VALVE_DAMPIN
     damping : numeric
         C [N s/m].
     """
-    return mass * natural_frequency**2, 2.0 * damping_ratio * mass * natural_frequency
+    return mass * (natural_frequency * natural_frequency), 2.0 * damping_ratio * mass * natural_frequency
 
 
 def spring_deflection(design_acceleration, natural_frequency, gravity=STANDARD_GRAVITY):
@@ -293,7 +297,7 @@ def spring_deflection(design_acceleration, natural_frequency, gravity=STANDARD_G
     numeric
         r_max_t [m].
     """
-    return (design_acceleration + gravity) / natural_frequency**2
+    return (design_acceleration + gravity) / (natural_frequency * natural_frequency)
 
 
 def initial_compression(spring_deflection, max_opening):
@@ -331,7 +335,7 @@ def required_travel(design_acceleration, natural_frequency):
     numeric
         A2 / omega_n^2 [m].
     """
-    return design_acceleration / natural_frequency**2
+    return design_acceleration / (natural_frequency * natural_frequency)
 
 
 def check_closed_at_rest(initial_compression, natural_frequency, gravity=STANDARD_GRAVITY) -> None:
@@ -353,7 +357,7 @@ def check_closed_at_rest(initial_compression, natural_frequency, gravity=STANDAR
     ParameterError
         When the valve would hang open at rest.
     """
-    need = gravity / natural_frequency**2
+    need = gravity / (natural_frequency * natural_frequency)
     if initial_compression < need * (1.0 - 1e-9):
         raise ParameterError(
             f"valve would be open at rest (eq. 2.18): initial compression r_i = {initial_compression:.4g} m "

@@ -12,6 +12,37 @@ from smoothride.units import STANDARD_GRAVITY
 from smoothride.validation import in_range, positive
 
 
+def valve_sizing(natural_frequency, *, design_acceleration, mass, damping_ratio):
+    """K, C and the travel r_max = A2/omega_n^2 of the weight-balanced valve (eqs. 2.8, 2.15-2.17).
+
+    The sizing :func:`sized_valve` gives a valve without a ``travel`` of its own, unchecked and
+    vectorised: the whole columns of a study (:mod:`smoothride.studies.columns`) are sized by
+    it, to the bit as :func:`sized_valve` sizes one case.
+
+    Parameters
+    ----------
+    natural_frequency : numeric
+        omega_n [rad/s].
+    design_acceleration : numeric
+        A2 of the design step (eq. 2.15) [m/s^2].
+    mass : numeric
+        Valve mass M [kg].
+    damping_ratio : numeric
+        zeta [-].
+
+    Returns
+    -------
+    spring_rate : numeric
+        K = M omega_n^2 [N/m].
+    damping : numeric
+        C = 2 zeta M omega_n [N s/m].
+    max_opening : numeric
+        r_max = A2/omega_n^2 [m] (the preload then balances the valve's weight).
+    """
+    spring_rate, damping = eq.valve_spring_and_damping(mass, natural_frequency, damping_ratio)
+    return spring_rate, damping, eq.required_travel(design_acceleration, natural_frequency)
+
+
 def sized_valve(
     natural_frequency: float,
     *,
@@ -66,10 +97,12 @@ def sized_valve(
     wn = positive("valve.natural_frequency", natural_frequency, "rad/s")
     m = positive("valve.mass", mass, "kg")
     zeta = in_range("valve.damping_ratio", damping_ratio, "-", 0.0, eq.MAX_DAMPING_RATIO)
-    spring_rate, damping = eq.valve_spring_and_damping(m, wn, zeta)
     if travel is None:
-        max_opening, preload = float(eq.required_travel(design_acceleration, wn)), None
+        spring_rate, damping, needed = valve_sizing(wn, design_acceleration=design_acceleration, mass=m,
+                                                    damping_ratio=zeta)
+        max_opening, preload = float(needed), None
     else:
+        spring_rate, damping = eq.valve_spring_and_damping(m, wn, zeta)
         max_opening = positive("valve.max_opening", travel, "m")
         r_i = float(eq.initial_compression(eq.spring_deflection(design_acceleration, wn, gravity), max_opening))
         eq.check_closed_at_rest(r_i, wn, gravity)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 from smoothride.dampers import BlowOff, InertialValveDamper, OrificeDamper
 from smoothride.errors import ParameterError
-from smoothride.studies.cases import apply
+from smoothride.studies.columns import apply
 from smoothride.studies.spec import PARAMETERS
 from smoothride.units import STANDARD_GRAVITY, angular_frequency, quantity
 

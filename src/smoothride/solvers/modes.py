@@ -244,12 +244,34 @@ def checked_steps(cars, dt: float | None, params: np.ndarray | None = None) -> n
     cars = list(cars)
     if params is None:
         params = cars_params(cars)
+    steps, stable = row_steps(params, dt)
+    for i in np.flatnonzero(~stable):
+        checked_step(cars[i], dt)  # raises, naming the mode
+    return steps
+
+
+def row_steps(params: np.ndarray, dt: float | None) -> tuple[np.ndarray, np.ndarray]:
+    """The step of each packed case, and whether RK4 is stable at it (the rule of :func:`checked_step`).
+
+    Parameters
+    ----------
+    params : ndarray
+        Packed parameter rows [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(n,
+        N_PARAMS)``.
+    dt : float or None
+        The step [s]; ``None`` for the thesis's rule (1/300 of the fastest mode's period).
+
+    Returns
+    -------
+    steps : ndarray
+        The step of each case [s].
+    stable : ndarray of bool
+        False where ``dt`` is too large for the case's fastest mode (:func:`checked_step` refuses it).
+    """
     rate = fastest_rates(params)
     if dt is None:
-        return 2.0 * math.pi / rate / STEPS_PER_PERIOD
-    for i in np.flatnonzero(rate * dt > _STABILITY_LIMIT):
-        checked_step(cars[i], dt)  # raises, naming the mode
-    return np.full(len(cars), float(dt))
+        return 2.0 * math.pi / rate / STEPS_PER_PERIOD, np.ones(len(rate), dtype=bool)
+    return np.full(len(rate), float(dt)), ~(rate * dt > _STABILITY_LIMIT)
 
 
 def fastest_mode(car: QuarterCar) -> Mode:

@@ -22,6 +22,7 @@ from smoothride.dampers import (
     SkyhookDamper,
     Valve,
 )
+from smoothride.dampers.inertial_valve import area_gain, threshold_acceleration
 from smoothride.kernel import layout as L
 from smoothride.roads import Road, SampledProfile
 from smoothride.vehicles import QuarterCar
@@ -60,28 +61,53 @@ def _in_layout(values: np.ndarray) -> np.ndarray:
     return out
 
 
-def _orifice_values(orifice: OrificeDamper) -> list[float]:
+# The entries of each part from its fields, numbers or whole columns alike (:func:`write_columns`):
+# the one place each packed quantity is derived.
+
+#: the fields of the records :func:`write_columns` takes, in the order of the entries functions
+_VEHICLE_FIELDS = ("sprung_mass", "unsprung_mass", "suspension_rate", "tire_rate", "gravity", "tire_can_lift")
+_ORIFICE_FIELDS = ("piston_area", "orifice_area", "viscous_coefficient", "bernoulli_coefficient",
+                   "compression_factor", "rebound_factor", "coulomb_friction", "friction_velocity", "blowoff")
+_VALVE_FIELDS = ("mass", "spring_rate", "damping", "max_area", "max_opening", "preload_force", "flow_coefficient",
+                 "flow_coefficient_rebound")
+
+
+def _vehicle_entries(m1, m2, k, kt, gravity, lift) -> list:
+    """The car's entries (``_CAR_ENTRIES``), with the masses' reciprocals."""
+    return [m1, m2, 1.0 / m1, 1.0 / m2, k, kt, gravity, 1.0 if lift else 0.0]
+
+
+def _orifice_entries(piston_area, orifice_area, cv, cb, compression, rebound, friction, friction_velocity,
+                     blowoff) -> list:
     """The orifice's entries (``_ORIFICE_ENTRIES``): eq. 2.5's coefficients, asymmetry,
     friction and blow-off (an infinite force without one)."""
-    if orifice.blowoff is None:
+    if blowoff is None:
         f_blow, slope = math.inf, 1.0
     else:
-        f_blow, slope = orifice.blowoff.pressure * orifice.piston_area, orifice.blowoff.slope_ratio
-    return [orifice.piston_area, orifice.orifice_area, orifice.viscous_coefficient, orifice.bernoulli_coefficient,
-            orifice.compression_factor, orifice.rebound_factor, orifice.coulomb_friction, orifice.friction_velocity,
-            f_blow, slope]
+        f_blow, slope = blowoff.pressure * piston_area, blowoff.slope_ratio
+    return [piston_area, orifice_area, cv, cb, compression, rebound, friction, friction_velocity, f_blow, slope]
+
+
+def _valve_entries(m, spring_rate, damping, max_area, max_opening, preload, fv_open, fv_rebound, direction,
+                   gravity) -> list:
+    """A valve's entries (``_VALVE_OFFSETS``) per unit mass (eq. 2.8 divided by M)."""
+    fv_shut = fv_open if fv_rebound is None else fv_rebound
+    return [1.0, area_gain(max_area, max_opening), max_opening, spring_rate / m, damping / m,
+            threshold_acceleration(m, preload, direction, gravity), fv_open / m, fv_shut / m]
+
+
+def _orifice_values(orifice: OrificeDamper) -> list[float]:
+    """The orifice's entries (``_ORIFICE_ENTRIES``)."""
+    return _orifice_entries(*(getattr(orifice, f) for f in _ORIFICE_FIELDS))
 
 
 def _valve_values(valve: Valve | None, direction: int, gravity: float) -> list[float]:
-    """A valve's entries (``_VALVE_OFFSETS``) per unit mass (eq. 2.8 divided by M); zeros
-    without a valve."""
+    """A valve's entries (``_VALVE_OFFSETS``); zeros without a valve."""
     if valve is None:
         return _NO_VALVE
-    fv_open = valve.flow_coefficient
-    fv_shut = fv_open if valve.flow_coefficient_rebound is None else valve.flow_coefficient_rebound
-    m = valve.mass
-    return [1.0, valve.area_gain, valve.max_opening, valve.spring_rate / m, valve.damping / m,
-            valve.threshold_acceleration(direction, gravity), fv_open / m, fv_shut / m]
+    return _valve_entries(valve.mass, valve.spring_rate, valve.damping, valve.max_area, valve.max_opening,
+                          valve.preload_force, valve.flow_coefficient, valve.flow_coefficient_rebound, direction,
+                          gravity)
 
 
 def _concept_values(damper, m1: float, m2: float) -> list[float]:
@@ -134,8 +160,8 @@ def _damper_values(damper, gravity: float, orifices: dict, m1: float = 1.0, m2: 
 def _car_values(car: QuarterCar, orifices: dict) -> list[float]:
     """Every entry of the car's row in packing order, the road's zero."""
     m1, m2 = car.sprung_mass, car.unsprung_mass
-    return [m1, m2, 1.0 / m1, 1.0 / m2, car.suspension_rate, car.tire_rate, car.gravity,
-            1.0 if car.tire_can_lift else 0.0, *_damper_values(car.damper, car.gravity, orifices, m1, m2), *_NO_ROAD]
+    return [*_vehicle_entries(m1, m2, car.suspension_rate, car.tire_rate, car.gravity, car.tire_can_lift),
+            *_damper_values(car.damper, car.gravity, orifices, m1, m2), *_NO_ROAD]
 
 
 def damper_params(damper, gravity: float = 9.80665) -> np.ndarray:
@@ -273,6 +299,65 @@ def car_params(car: QuarterCar) -> np.ndarray:
         Packed parameters [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(N_PARAMS,)``.
     """
     return _in_layout(np.array(_car_values(car, {})))
+
+
+def write_columns(params: np.ndarray, car: QuarterCar, vehicle: dict | None = None, orifice: dict | None = None,
+                  valve: dict | None = None) -> None:
+    """Write whole columns of a car's fields into packed rows, with every entry derived from them.
+
+    The rows are those of ``car`` (:func:`cars_params` of copies of it, or its row tiled); each
+    dict maps a field of one of its records to a column (or a number) that replaces that field
+    in every row, and the entries that follow from the record's fields (the masses'
+    reciprocals, the blow-off force, the valve's rates per unit mass, its area gain and opening
+    threshold) are derived from the new values by the functions that pack one car, so a row
+    written here equals, to the bit, the row of the car made with those values.  Unchecked: the
+    records' validation is the caller's.
+
+    Parameters
+    ----------
+    params : ndarray
+        Packed rows [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(n,
+        N_PARAMS)``, written in place.
+    car : QuarterCar
+        The car of the rows: its fields fill in what the dicts do not give.  Its damper must be
+        an orifice or an inertial-valve damper where ``orifice`` or ``valve`` is given.
+    vehicle : dict or None
+        :class:`~smoothride.vehicles.QuarterCar` field -> column [kg, N/m or m/s^2].
+    orifice : dict or None
+        :class:`~smoothride.dampers.OrificeDamper` field -> column [m^2, N s/m, N s^2/m^2, -, N or m/s].
+    valve : dict or None
+        :class:`~smoothride.dampers.Valve` field of the upward valve -> column [kg, N/m, N s/m,
+        m^2, m, N or N s^2/m^2] (``preload_force`` may be ``None``: a weight-balanced preload).
+
+    Raises
+    ------
+    ParameterError
+        For a damper without the part a dict names.
+    """
+    from smoothride.errors import ParameterError
+
+    def put(entries, values) -> None:
+        for index, value in zip(entries, values, strict=True):
+            params[:, index] = value
+
+    damper = car.damper
+    if vehicle is not None:
+        fields = {f: getattr(car, f) for f in _VEHICLE_FIELDS} | vehicle
+        put(_CAR_ENTRIES, _vehicle_entries(*fields.values()))
+    if (orifice is not None or valve is not None) and not isinstance(damper, (OrificeDamper, InertialValveDamper)):
+        raise ParameterError(f"write_columns: a {type(damper).__name__} has no orifice or valve")
+    if vehicle is not None and isinstance(damper, ParallelInerterDamper):
+        raise ParameterError("write_columns: a parallel inerter's gain follows the masses; pack its cars one by one")
+    if orifice is not None:
+        record = damper.orifice if isinstance(damper, InertialValveDamper) else damper
+        fields = {f: getattr(record, f) for f in _ORIFICE_FIELDS} | orifice
+        put(_ORIFICE_ENTRIES, _orifice_entries(*fields.values()))
+    if valve is not None:
+        if not isinstance(damper, InertialValveDamper):
+            raise ParameterError("write_columns: the damper has no valve")
+        fields = {f: getattr(damper.valve, f) for f in _VALVE_FIELDS} | valve
+        gravity = car.gravity if vehicle is None else vehicle.get("gravity", car.gravity)
+        put(_VALVE_ENTRIES[:len(_VALVE_OFFSETS)], _valve_entries(*[*fields.values(), 1, gravity]))
 
 
 @contextmanager

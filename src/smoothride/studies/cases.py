@@ -1,21 +1,18 @@
-"""Turn a study's parameter rows into cars and a road, and run one chunk of cases."""
+"""A study's base car and road, and one chunk of its cases run (:mod:`smoothride.studies.columns`)."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from functools import lru_cache
 
 import numpy as np
 
-from smoothride.dampers import InertialValveDamper
-from smoothride.design.equations import valve_spring_and_damping
-from smoothride.design.procedure import retune_valve
-from smoothride.errors import ConfigError, ParameterError
-from smoothride.response import Summary
+from smoothride.errors import ConfigError
 from smoothride.roads.registry import input_road
-from smoothride.units import quantity
+from smoothride.studies.columns import _case, _reason, apply, run_columns, sizing_options
 from smoothride.vehicles import QuarterCar
+
+__all__ = ["apply", "base_car", "check", "columns", "compute_chunk", "job", "road"]
 
 
 def base_car(raw: dict) -> QuarterCar:
@@ -73,75 +70,6 @@ def road(raw: dict):
     return input_road(table.pop("type", "step"), table)
 
 
-def apply(car: QuarterCar, names, row, raw: dict) -> QuarterCar:
-    """``car`` with the parameters ``names`` set to ``row`` (SI); valve travel re-sized if asked.
-
-    With ``base.valve_travel = "needed"`` the valve is re-tuned as the thesis's program sizes it
-    (:func:`smoothride.design.procedure.retune_valve`: r_max = A2/omega_n^2, eqs. 2.15-2.17);
-    with ``"fixed"`` only K and C follow from omega_n and zeta (eq. 2.8) and r_max is kept.
-
-    Parameters
-    ----------
-    car : QuarterCar
-        The base car (:func:`base_car`).
-    names : tuple of str
-        The varied parameters, keys of :data:`smoothride.studies.spec.PARAMETERS`.
-    row : array_like
-        One case's values, in the SI unit :data:`~smoothride.studies.spec.PARAMETERS` gives each
-        name [kg, N/m, m^2, N s/m, N s^2/m^2, rad/s or -].
-    raw : dict
-        The study's tables as read from TOML (its ``[base]`` sizing options).
-
-    Returns
-    -------
-    QuarterCar
-        The case's car (``car`` itself where nothing of it changes).
-
-    Raises
-    ------
-    ParameterError
-        If a value is refused, or valve parameters are varied on a car without a valve.
-    """
-    values = dict(zip(names, (float(v) for v in row)))
-    vehicle = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("vehicle.")}
-    damper_fields = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("damper.")}
-    valve_fields = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("valve.")}
-    # a record is only re-made (and re-checked) where something of it changes
-    car = replace(car, **vehicle) if vehicle else car
-    damper = car.damper
-    if not isinstance(damper, InertialValveDamper):
-        changed = replace(damper, **damper_fields) if damper_fields else damper
-        if valve_fields:
-            raise ParameterError("valve parameters are varied but the base damper has no valve")
-        return car.with_damper(changed) if changed is not damper else car
-    orifice = replace(damper.orifice, **damper_fields) if damper_fields else damper.orifice
-    valve = damper.valve
-    mass = valve_fields.get("mass", valve.mass)
-    wn = valve_fields.get("natural_frequency", valve.natural_frequency)
-    zeta = valve_fields.get("damping_ratio", valve.damping_ratio)
-    ratio = valve_fields.get("area_ratio", valve.max_area / damper.orifice.orifice_area)
-    base = raw.get("base", {})
-    travel = base.get("valve_travel", "needed")
-    if travel == "needed":  # the thesis program's sizing, with the new Ac, mass and frequency
-        if mass != valve.mass:
-            valve = replace(valve, mass=mass)
-        if valve is not damper.valve or orifice is not damper.orifice:
-            car = car.with_damper(InertialValveDamper(orifice, valve, damper.down_valve))
-        return retune_valve(car, wn, area_ratio=ratio, damping_ratio=zeta,
-                            design_step=_design_step(base.get("design_step", "1 in")))
-    if travel != "fixed":
-        raise ConfigError(f"base.valve_travel = {travel!r} must be 'needed' or 'fixed'")
-    spring_rate, damping = valve_spring_and_damping(mass, wn, zeta)
-    valve = replace(valve, mass=mass, spring_rate=spring_rate, damping=damping, max_area=ratio * orifice.orifice_area)
-    return car.with_damper(InertialValveDamper(orifice, valve, damper.down_valve))
-
-
-@lru_cache(maxsize=16)
-def _design_step(text) -> float:
-    """The design step in metres (converted once: pint costs ~0.4 ms a call)."""
-    return quantity(text, "m", "base.design_step")
-
-
 def _comfort(car, the_road, study, metric_values, i) -> None:
     """The ``comfort.*`` metrics of one case, from its full time history."""
     from smoothride.comfort.ride import ride_metrics
@@ -152,28 +80,24 @@ def _comfort(car, the_road, study, metric_values, i) -> None:
         metric_values[f"comfort.{m}"][i] = float(getattr(r, m))
 
 
-def _optimise(study, raw, car0, the_road, rows, status) -> dict:
+def _optimise(study, car0, the_road, rows, status, options) -> dict:
     """Per case, the value of the optimised parameter that minimises the objective: a grid over
-    the range, then a grid of as many points across the best point's bracket."""
+    the range, then a grid of as many points across the best point's bracket (every point of
+    the chunk in one :func:`~smoothride.studies.columns.run_columns` table)."""
     opt = study.optimisation
-    names = study.names + (opt.parameter,)
     best_x = np.full(len(rows), np.nan)
     best_f = np.full(len(rows), np.nan)
-    todo = [i for i in range(len(rows)) if status[i] == "ok"]
+    todo = np.array([i for i in range(len(rows)) if status[i] == "ok"], dtype=int)
     lows, highs = np.full(len(rows), opt.low), np.full(len(rows), opt.high)
     for _ in range(2):
-        grids = {i: np.linspace(lows[i], highs[i], opt.points) for i in todo}
-        cars, index = [], []
-        for i in todo:
-            for x in grids[i]:
-                try:
-                    with np.errstate(over="raise"):
-                        cars.append(apply(car0, names, np.append(rows[i], x), raw))
-                    index.append((i, x))
-                except (ParameterError, ValueError, ArithmeticError):
-                    continue
-        for (i, x), s in zip(index, _run(cars, the_road, study.duration)):
-            value = float(getattr(s, opt.objective)) if not isinstance(s, Exception) else math.nan
+        if not todo.size:
+            break
+        grid = np.linspace(lows[todo], highs[todo], opt.points, axis=1)  # (cases, points)
+        case = np.repeat(todo, opt.points)
+        table = {name: rows[case, j] for j, name in enumerate(study.names)} | {opt.parameter: grid.ravel()}
+        values = run_columns(car0, table, the_road, study.duration, valve_travel=options[0],
+                             design_step=options[1], metrics=(opt.objective,))[opt.objective]
+        for i, x, value in zip(case.tolist(), grid.ravel().tolist(), values.tolist()):
             if math.isfinite(value) and not value >= best_f[i]:
                 best_f[i], best_x[i] = value, x
         step = (opt.high - opt.low) / (opt.points - 1)
@@ -181,46 +105,6 @@ def _optimise(study, raw, car0, the_road, rows, status) -> dict:
             if math.isfinite(best_x[i]):
                 lows[i], highs[i] = max(opt.low, best_x[i] - step), min(opt.high, best_x[i] + step)
     return {f"best.{opt.parameter}": best_x, f"best.{opt.objective}": best_f}
-
-
-def _run(cars, the_road, duration):
-    """Summaries of ``cars``; if the batch fails, case by case, failures as exceptions (one case
-    never sinks its chunk).  A floating-point overflow outside the kernel is an error here, not a
-    warning and a result computed from infinities."""
-    from smoothride.simulation import simulate_batch
-
-    if not cars:
-        return []
-    try:
-        with np.errstate(over="raise"):
-            return simulate_batch(cars, the_road, duration)
-    except Exception:  # noqa: BLE001 - whichever case caused it is found, and kept, below
-        out: list[Summary | Exception] = []
-        for car in cars:
-            try:
-                with np.errstate(over="raise"):
-                    out.extend(simulate_batch([car], the_road, duration))
-            except Exception as exc:  # noqa: BLE001 - recorded as the case's status and message
-                out.append(exc)
-        return out
-
-
-def _reason(exc: BaseException) -> str:
-    """An exception as a message: ours as they are, others with their type."""
-    from smoothride.errors import SmoothrideError
-
-    if isinstance(exc, SmoothrideError):
-        return str(exc)
-    text = exc.args[-1] if isinstance(exc, OSError | ArithmeticError) and exc.args else exc
-    return f"{type(exc).__name__}: {text}"
-
-
-def _case(names, row) -> str:
-    """The varied parameters of one case with their SI units, for a message."""
-    from smoothride.studies.spec import PARAMETERS
-
-    return ", ".join(f"{n} = {float(v):g} {PARAMETERS[n]}".replace(" dimensionless", "")
-                     for n, v in zip(names, row))
 
 
 def columns(study) -> dict[str, str]:
@@ -340,48 +224,26 @@ def compute_chunk(raw_json: str, index: int):
 
     study, car0, the_road, raw = _parsed(raw_json)
     cases, rows = study.chunk(index)
-    cars: list[QuarterCar | None] = []
-    status, message = [], []
-    for row in rows:
-        try:
-            with np.errstate(over="raise"):
-                cars.append(apply(car0, study.names, row, raw))
-            status.append("ok")
-            message.append("")
-        except (ParameterError, ValueError) as exc:
-            cars.append(None)
-            status.append("invalid")
-            message.append(str(exc))
-        except ArithmeticError as exc:  # an overflow sizing the case (1e308 somewhere)
-            cars.append(None)
-            status.append("failed")
-            message.append(f"{_case(study.names, row)}: {_reason(exc)}")
-    good = [c for c in cars if c is not None]
-    summaries = iter(_run(good, the_road, study.duration))
+    options = sizing_options(raw)
+    table = {name: rows[:, j] for j, name in enumerate(study.names)}
+    result = run_columns(car0, table, the_road, study.duration, valve_travel=options[0], design_step=options[1],
+                         metrics=study.summary_metrics)
+    status, message = result["status"].tolist(), result["message"].tolist()
     data = {"case": cases}
     for j, name in enumerate(study.names):
         data[name] = rows[:, j]
-    metric_values = {m: np.full(len(cars), np.nan) for m in study.metrics}
-    kept, comfort = study.summary_metrics, bool(study.comfort_metrics)
-    for i, c in enumerate(cars):
-        if c is None:
-            continue
-        s = next(summaries)
-        if isinstance(s, Exception):
-            status[i], message[i] = "failed", f"{_case(study.names, rows[i])}: {_reason(s)}"
-            continue
-        for m in kept:
-            metric_values[m][i] = float(getattr(s, m))
-        if not all(math.isfinite(getattr(s, f)) for f in ("max_jerk", "max_acceleration", "damper_energy")):
-            status[i], message[i] = "diverged", f"{_case(study.names, rows[i])}: non-finite response"
-        elif comfort:
+    metric_values = {m: result[m] if m in result else np.full(len(rows), np.nan) for m in study.metrics}
+    if study.comfort_metrics:  # from each case's full time history: its car is made
+        for i in range(len(rows)):
+            if status[i] != "ok":
+                continue
             try:
                 with np.errstate(over="raise"):
-                    _comfort(c, the_road, study, metric_values, i)
+                    _comfort(apply(car0, study.names, rows[i], raw), the_road, study, metric_values, i)
             except Exception as exc:  # noqa: BLE001 - recorded as the case's status and message
                 status[i], message[i] = "failed", f"{_case(study.names, rows[i])}: {_reason(exc)}"
     if study.optimisation is not None:
-        data.update(_optimise(study, raw, car0, the_road, rows, status))
+        data.update(_optimise(study, car0, the_road, rows, status, options))
     data.update(metric_values)
     data["status"] = status
     data["message"] = message

@@ -1,0 +1,467 @@
+"""A study's varied parameters on its base car: case by case (:func:`apply`, a car per case) or
+column by column (:func:`run_columns`: a table of parameters in, a table of metrics out).
+
+:func:`run_columns` makes no Python object per case: it packs the base car once, writes the
+varied columns into the packed rows (:func:`smoothride.solvers.packing.write_columns`, which
+derives the masses' reciprocals and the valve's packed rates), sizes the valve from omega_n by
+the one rule (:func:`smoothride.design.sizing.valve_sizing`) on whole columns, takes each case's
+step from the packed rows (:func:`smoothride.solvers.modes.row_steps`) and runs the batch kernel
+chunk by chunk.  A case's metrics equal, to the bit, those of the car :func:`apply` makes run
+through :func:`smoothride.simulation.simulate_batch`.  The records' checks are taken on the
+columns as a screen no refused case passes; the few cases it holds back (a value a record would
+refuse, an overflow, a step that is not stable) and every case of a chunk whose batch raises
+go case by case through :func:`apply`, so that their status and message are those of
+the case-by-case path.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+
+from smoothride.dampers import InertialValveDamper, OrificeDamper
+from smoothride.design import equations as eq
+from smoothride.design.procedure import retune_valve
+from smoothride.design.sizing import valve_sizing
+from smoothride.errors import ConfigError, ParameterError
+from smoothride.response import Summary
+from smoothride.studies.spec import PARAMETERS
+from smoothride.units import INCH, quantity
+from smoothride.vehicles import QuarterCar
+
+#: how a valve's travel follows its frequency (``base.valve_travel``)
+VALVE_TRAVEL = ("needed", "fixed")
+#: cases packed and run at a time by :func:`run_columns` (its working memory: ~0.6 kB a case)
+CHUNK_CASES = 20_000
+#: the summary fields whose non-finite value makes a case ``diverged``
+_DIVERGED_FIELDS = ("max_jerk", "max_acceleration", "damper_energy")
+
+
+def sizing_options(raw: dict) -> tuple[str, float]:
+    """The study's valve sizing options: ``base.valve_travel`` and ``base.design_step`` [m].
+
+    Parameters
+    ----------
+    raw : dict
+        The study's tables as read from TOML.
+
+    Returns
+    -------
+    valve_travel : str
+        ``"needed"`` or ``"fixed"``.
+    design_step : float
+        s_t [m].
+
+    Raises
+    ------
+    ConfigError
+        For another ``valve_travel``.
+    """
+    base = raw.get("base", {})
+    travel = base.get("valve_travel", "needed")
+    if travel not in VALVE_TRAVEL:
+        raise ConfigError(f"base.valve_travel = {travel!r} must be 'needed' or 'fixed'")
+    return travel, _design_step(base.get("design_step", "1 in"))
+
+
+@lru_cache(maxsize=16)
+def _design_step(text) -> float:
+    """The design step in metres (converted once: pint costs ~0.4 ms a call)."""
+    return quantity(text, "m", "base.design_step")
+
+
+def apply(car: QuarterCar, names, row, raw: dict) -> QuarterCar:
+    """``car`` with the parameters ``names`` set to ``row`` (SI); valve travel re-sized if asked.
+
+    With ``base.valve_travel = "needed"`` the valve is re-tuned as the thesis's program sizes it
+    (:func:`smoothride.design.procedure.retune_valve`: r_max = A2/omega_n^2, eqs. 2.15-2.17);
+    with ``"fixed"`` only K and C follow from omega_n and zeta (eq. 2.8) and r_max is kept.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The base car.
+    names : tuple of str
+        The varied parameters, keys of :data:`smoothride.studies.spec.PARAMETERS`.
+    row : array_like
+        One case's values, in the SI unit :data:`~smoothride.studies.spec.PARAMETERS` gives each
+        name [kg, N/m, m^2, N s/m, N s^2/m^2, rad/s or -].
+    raw : dict
+        The study's tables as read from TOML (its ``[base]`` sizing options).
+
+    Returns
+    -------
+    QuarterCar
+        The case's car (``car`` itself where nothing of it changes).
+
+    Raises
+    ------
+    ParameterError
+        If a value is refused, or valve parameters are varied on a car without a valve.
+    """
+    return _apply(car, names, row, *sizing_options(raw))
+
+
+def _apply(car: QuarterCar, names, row, travel: str, design_step: float) -> QuarterCar:
+    """:func:`apply` with the sizing options given (``travel``, ``design_step`` [m])."""
+    values = dict(zip(names, (float(v) for v in row)))
+    vehicle = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("vehicle.")}
+    damper_fields = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("damper.")}
+    valve_fields = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("valve.")}
+    # a record is only re-made (and re-checked) where something of it changes
+    car = replace(car, **vehicle) if vehicle else car
+    damper = car.damper
+    if not isinstance(damper, InertialValveDamper):
+        changed = replace(damper, **damper_fields) if damper_fields else damper
+        if valve_fields:
+            raise ParameterError("valve parameters are varied but the base damper has no valve")
+        return car.with_damper(changed) if changed is not damper else car
+    orifice = replace(damper.orifice, **damper_fields) if damper_fields else damper.orifice
+    valve = damper.valve
+    mass = valve_fields.get("mass", valve.mass)
+    wn = valve_fields.get("natural_frequency", valve.natural_frequency)
+    zeta = valve_fields.get("damping_ratio", valve.damping_ratio)
+    ratio = valve_fields.get("area_ratio", valve.max_area / damper.orifice.orifice_area)
+    if travel == "needed":  # the thesis program's sizing, with the new Ac, mass and frequency
+        if mass != valve.mass:
+            valve = replace(valve, mass=mass)
+        if valve is not damper.valve or orifice is not damper.orifice:
+            car = car.with_damper(InertialValveDamper(orifice, valve, damper.down_valve))
+        return retune_valve(car, wn, area_ratio=ratio, damping_ratio=zeta, design_step=design_step)
+    spring_rate, damping = eq.valve_spring_and_damping(mass, wn, zeta)
+    valve = replace(valve, mass=mass, spring_rate=spring_rate, damping=damping, max_area=ratio * orifice.orifice_area)
+    return car.with_damper(InertialValveDamper(orifice, valve, damper.down_valve))
+
+
+@dataclass(frozen=True)
+class PackedCases:
+    """Cases packed for the batch kernel by :func:`pack_columns`.
+
+    Parameters
+    ----------
+    params : ndarray
+        Packed rows [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(n,
+        N_PARAMS)``; a row that is not ``valid`` holds whatever its values gave.
+    road_times, road_heights : ndarray
+        The road's samples [s], [m] (dummies unless sampled).
+    valve_travel : ndarray
+        Each case's r_max [m], NaN without a valve.
+    valid : ndarray of bool
+        The cases that passed the records' checks on the columns (the others are for
+        :func:`apply`, which says why it refuses them, or makes them after all).
+    """
+
+    params: np.ndarray
+    road_times: np.ndarray
+    road_heights: np.ndarray
+    valve_travel: np.ndarray
+    valid: np.ndarray
+
+
+def parameter_columns(table) -> dict[str, np.ndarray]:
+    """The varied parameters of ``table`` as 1-D float columns of one length, checked by name.
+
+    Parameters
+    ----------
+    table : mapping or pandas.DataFrame
+        Keys of :data:`smoothride.studies.spec.PARAMETERS` -> 1-D columns [each name's SI unit].
+
+    Returns
+    -------
+    dict of str to ndarray
+        Name -> float64 column.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name, a column that is not 1-D, or columns of different lengths.
+    """
+    names = list(table.columns) if hasattr(table, "columns") else list(table)
+    out = {}
+    for name in names:
+        if name not in PARAMETERS:
+            raise ParameterError(f"column {name!r} is not a study parameter; one of {', '.join(PARAMETERS)}")
+        column = np.asarray(table[name], dtype=float)
+        if column.ndim != 1:
+            raise ParameterError(f"column {name!r} must be 1-D, got shape {column.shape}")
+        out[name] = column
+    if len({c.size for c in out.values()}) > 1:
+        raise ParameterError("the parameter columns differ in length: "
+                             + ", ".join(f"{k} {v.size}" for k, v in out.items()))
+    return out
+
+
+def pack_columns(car: QuarterCar, table, road, *, valve_travel: str = "needed",
+                 design_step: float = INCH) -> PackedCases:
+    """The packed rows of ``car`` with each case's parameters of ``table`` set, as :func:`apply` sets them.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The base car.
+    table : mapping or pandas.DataFrame
+        Parameter name (:data:`~smoothride.studies.spec.PARAMETERS`) -> column [its SI unit].
+    road : road input
+        What every wheel meets.
+    valve_travel : {"needed", "fixed"}
+        How the valve's travel follows its frequency (as ``base.valve_travel``).
+    design_step : float
+        s_t of ``valve_travel = "needed"`` [m].
+
+    Returns
+    -------
+    PackedCases
+        The rows, the road's samples, the valves' travel and which cases are valid.
+    """
+    from smoothride.solvers.packing import pack, write_columns
+
+    columns = parameter_columns(table)
+    n = next(iter(columns.values())).size if columns else 0
+    row, rt, rz = pack(car, road)
+    params = np.tile(row, (n, 1))
+    parts: dict[str, dict] = {"vehicle": {}, "damper": {}, "valve": {}}
+    for name, column in columns.items():
+        part, field = name.split(".", 1)
+        parts[part][field] = column
+    damper = car.damper
+    valid = np.ones(n, dtype=bool)
+    valved = isinstance(damper, InertialValveDamper)
+    if not isinstance(damper, (OrificeDamper, InertialValveDamper)) or (parts["valve"] and not valved):
+        # a damper concept's cars are made one by one; a car without a valve is refused by apply
+        return PackedCases(params, rt, rz, np.full(n, math.nan), np.zeros(n, dtype=bool))
+
+    def check(value, low=0.0, strict=True, high=math.inf) -> None:
+        value = np.asarray(value)
+        valid[...] &= np.isfinite(value) & ((value > low) if strict else (value >= low)) & (value <= high)
+
+    with np.errstate(all="ignore"):  # what overflows is held back for apply, which says so
+        vehicle, orifice = parts["vehicle"], parts["damper"]
+        for value in vehicle.values():
+            check(value)
+        for field, value in orifice.items():
+            check(value, strict=field in ("piston_area", "orifice_area"))
+        if vehicle:
+            write_columns(params, car, vehicle=vehicle)
+        travel = np.full(n, math.nan)
+        if isinstance(damper, InertialValveDamper):
+            base = damper.valve
+            fields = parts["valve"]
+            mass = fields.get("mass", base.mass)
+            wn = fields.get("natural_frequency", base.natural_frequency)
+            zeta = fields.get("damping_ratio", base.damping_ratio)
+            ratio = fields.get("area_ratio", base.max_area / damper.orifice.orifice_area)
+            check(mass)
+            check(wn)
+            check(zeta, strict=False, high=eq.MAX_DAMPING_RATIO)
+            max_area = ratio * orifice.get("orifice_area", damper.orifice.orifice_area)
+            valve: dict = {"mass": mass, "max_area": max_area}
+            if valve_travel == "needed":  # retune_valve's sizing (eqs. 2.15-2.17), on the columns
+                a2 = eq.design_step_acceleration(vehicle.get("tire_rate", car.tire_rate),
+                                                 vehicle.get("unsprung_mass", car.unsprung_mass), design_step)
+                spring_rate, damping, max_opening = valve_sizing(wn, design_acceleration=a2, mass=mass,
+                                                                 damping_ratio=zeta)
+                valve |= {"max_opening": max_opening, "preload_force": None}
+            elif valve_travel == "fixed":
+                spring_rate, damping = eq.valve_spring_and_damping(mass, wn, zeta)
+                max_opening = base.max_opening
+            else:
+                raise ConfigError(f"base.valve_travel = {valve_travel!r} must be 'needed' or 'fixed'")
+            valve |= {"spring_rate": spring_rate, "damping": damping}
+            check(spring_rate)
+            check(damping, strict=False)
+            check(max_area)
+            check(max_opening)
+            travel[:] = max_opening
+            write_columns(params, car, orifice=orifice, valve=valve)
+        elif orifice:
+            write_columns(params, car, orifice=orifice)
+        # every packed entry finite where the base car's is (a blow-off force may overflow: held back)
+        finite = np.isfinite(row)
+        valid &= np.isfinite(params[:, finite]).all(axis=1)
+    return PackedCases(params, rt, rz, travel, valid)
+
+
+def run_columns(car: QuarterCar, table, road, duration: float, *, valve_travel: str = "needed",
+                design_step: float = INCH, solver=None, metrics=None,
+                chunk_cases: int = CHUNK_CASES) -> dict[str, np.ndarray]:
+    """Summary metrics of every case of ``table`` (a column per parameter), on the batch kernel.
+
+    Each case is ``car`` with its row of ``table`` set as :func:`apply` sets it, run as
+    :func:`smoothride.simulation.simulate_batch` runs it, to the bit; without a Python object
+    per case (see the module's notes), ``chunk_cases`` cases at a time.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The base car.
+    table : mapping or pandas.DataFrame
+        Parameter name (:data:`~smoothride.studies.spec.PARAMETERS`) -> 1-D column [its SI unit].
+    road : road input
+        What every wheel meets.
+    duration : float
+        Simulated time [s].
+    valve_travel : {"needed", "fixed"}
+        How the valve's travel follows its frequency (as a study's ``base.valve_travel``).
+    design_step : float
+        s_t of ``valve_travel = "needed"`` [m].
+    solver : RK4 or None
+        Its ``dt`` for every case; ``None``: each case's default step.
+    metrics : sequence of str or None
+        The :class:`~smoothride.response.Summary` fields to return; ``None``: all.
+    chunk_cases : int
+        Cases packed and run at a time (the working memory: about 0.6 kB a case).
+
+    Returns
+    -------
+    dict of str to ndarray
+        Each metric's column [its unit in ``Summary.UNITS``; ``liftoff`` 0 or 1], NaN where a
+        case did not run; ``status`` (``ok``; ``invalid``: a value is refused; ``failed``: the
+        case's run raised or overflowed; ``diverged``: non-finite results, kept) and
+        ``message`` (why, naming the case's parameters), object arrays.
+    """
+    from smoothride.simulation import _check_run
+    from smoothride.solvers.notice import announce_compiling
+
+    columns = parameter_columns(table)
+    names = tuple(columns)
+    n = next(iter(columns.values())).size if columns else 0
+    metrics = tuple(Summary.UNITS) if metrics is None else tuple(metrics)
+    unknown = sorted(set(metrics) - set(Summary.UNITS))
+    if unknown:
+        raise ParameterError(f"metric {unknown[0]!r} is not a summary field; one of {', '.join(Summary.UNITS)}")
+    duration = _check_run(road, duration)
+    announce_compiling()
+    out = {m: np.full(n, math.nan) for m in metrics}
+    status = np.full(n, "ok", dtype=object)
+    message = np.full(n, "", dtype=object)
+    for lo in range(0, n, max(1, int(chunk_cases))):
+        part = slice(lo, min(n, lo + max(1, int(chunk_cases))))
+        sub = {k: v[part] for k, v in columns.items()}
+        packed = pack_columns(car, sub, road, valve_travel=valve_travel, design_step=design_step)
+        rows = np.flatnonzero(packed.valid)
+        try:
+            values, ran = _run_packed(packed, rows, road, duration, solver)
+        except Exception:  # noqa: BLE001 - the batch failed: its cases go one by one, as simulate_batch's
+            values, ran = {}, np.zeros(0, dtype=int)
+        done = np.zeros(part.stop - part.start, dtype=bool)
+        done[ran] = True
+        if ran.size:
+            for m in metrics:
+                out[m][part.start + ran] = values[m]
+            bad = ~np.all([np.isfinite(values[f]) for f in _DIVERGED_FIELDS], axis=0)
+            for i in ran[bad]:
+                status[part.start + i] = "diverged"
+                message[part.start + i] = f"{_case(names, [sub[k][i] for k in names])}: non-finite response"
+        left = np.flatnonzero(~done)
+        if left.size:
+            _one_by_one(car, names, np.column_stack([sub[k][left] for k in names]), part.start + left, road,
+                        duration, solver, (valve_travel, design_step), (out, status, message))
+    return out | {"status": status, "message": message}
+
+
+def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, solver):
+    """The summary columns of the packed ``rows`` whose step is stable, and those rows; raises
+    where :func:`smoothride.simulation.simulate_batch` would (an overflow is an error)."""
+    from smoothride.kernel.batch import integrate_batch
+    from smoothride.solvers.modes import row_steps
+    from smoothride.solvers.packing import rest_state
+    from smoothride.solvers.steps import step_counts
+
+    if not rows.size:
+        return {}, rows
+    with np.errstate(over="raise"):
+        params = packed.params[rows]
+        dts, stable = row_steps(params, None if solver is None else solver.dt)
+        if not np.all(stable):  # refused by the step rule: case by case, which says why
+            rows, params, dts = rows[stable], params[stable], dts[stable]
+            if not rows.size:
+                return {}, rows
+        n_steps = step_counts(duration, dts)
+        s0 = np.tile(rest_state(), (rows.size, 1))
+        met = integrate_batch(s0, params, packed.road_times, packed.road_heights, 0.0, dts, n_steps)
+        values = Summary.columns_from_metrics(met, road.final_height, packed.valve_travel[rows])
+    values["liftoff"] = values["liftoff"].astype(float)
+    return values, rows
+
+
+def _one_by_one(car, names, rows, at, road, duration, solver, options, outputs) -> None:
+    """Cases ``rows`` (written at ``at`` of ``outputs``) made by :func:`apply` and run through
+    :func:`smoothride.simulation.simulate_batch`, exactly as a study ran every case before columns."""
+    out, status, message = outputs
+    cars, made = [], []
+    for i, row in zip(at, rows):
+        try:
+            with np.errstate(over="raise"):
+                cars.append(_apply(car, names, row, *options))
+            made.append((i, row))
+        except (ParameterError, ValueError) as exc:
+            status[i], message[i] = "invalid", str(exc)
+        except ArithmeticError as exc:  # an overflow sizing the case (1e308 somewhere)
+            status[i], message[i] = "failed", f"{_case(names, row)}: {_reason(exc)}"
+    for (i, row), s in zip(made, run_cars(cars, road, duration, solver)):
+        if isinstance(s, Exception):
+            status[i], message[i] = "failed", f"{_case(names, row)}: {_reason(s)}"
+            continue
+        for m in out:
+            out[m][i] = float(getattr(s, m))
+        if not all(math.isfinite(getattr(s, f)) for f in _DIVERGED_FIELDS):
+            status[i], message[i] = "diverged", f"{_case(names, row)}: non-finite response"
+
+
+def run_cars(cars, road, duration: float, solver=None) -> list:
+    """Summaries of ``cars``; if the batch fails, case by case, failures as exceptions.
+
+    One case never sinks the others; a floating-point overflow outside the kernel is an error
+    here, not a warning and a result computed from infinities.
+
+    Parameters
+    ----------
+    cars : list of QuarterCar
+        The cases.
+    road : road input
+        What every wheel meets.
+    duration : float
+        Simulated time [s].
+    solver : RK4 or None
+        As for :func:`smoothride.simulation.simulate_batch`.
+
+    Returns
+    -------
+    list of Summary or Exception
+        One per car, in order.
+    """
+    from smoothride.simulation import simulate_batch
+
+    if not cars:
+        return []
+    try:
+        with np.errstate(over="raise"):
+            return simulate_batch(cars, road, duration, solver)
+    except Exception:  # noqa: BLE001 - whichever case caused it is found, and kept, below
+        out: list[Summary | Exception] = []
+        for car in cars:
+            try:
+                with np.errstate(over="raise"):
+                    out.extend(simulate_batch([car], road, duration, solver))
+            except Exception as exc:  # noqa: BLE001 - recorded as the case's status and message
+                out.append(exc)
+        return out
+
+
+def _reason(exc: BaseException) -> str:
+    """An exception as a message: ours as they are, others with their type."""
+    from smoothride.errors import SmoothrideError
+
+    if isinstance(exc, SmoothrideError):
+        return str(exc)
+    text = exc.args[-1] if isinstance(exc, OSError | ArithmeticError) and exc.args else exc
+    return f"{type(exc).__name__}: {text}"
+
+
+def _case(names, row) -> str:
+    """The varied parameters of one case with their SI units, for a message."""
+    return ", ".join(f"{n} = {float(v):g} {PARAMETERS[n]}".replace(" dimensionless", "")
+                     for n, v in zip(names, row))

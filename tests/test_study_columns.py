@@ -1,0 +1,92 @@
+"""The columnar batch entry point (studies.columns): a table of parameters in, a table of metrics
+out, to the bit as the case-by-case path (a car per case through run_batch)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import smoothride as sr
+from smoothride.identify.parameters import base_value
+from smoothride.presets import thesis_car
+from smoothride.response import Summary
+from smoothride.solvers.fixed_step import run_batch
+from smoothride.solvers.packing import pack_many
+from smoothride.studies.columns import apply, pack_columns, run_columns
+from smoothride.studies.spec import PARAMETERS
+
+ROAD = sr.Step(0.0254)
+NAME_SETS = [
+    ("vehicle.sprung_mass", "vehicle.unsprung_mass", "vehicle.suspension_rate", "vehicle.tire_rate"),
+    ("damper.piston_area", "damper.orifice_area", "damper.viscous_coefficient", "damper.bernoulli_coefficient",
+     "damper.compression_factor"),
+    ("valve.natural_frequency", "valve.damping_ratio", "valve.area_ratio", "valve.mass"),
+    tuple(PARAMETERS),
+]
+
+
+def _table(base, names, n, seed):
+    """Each of ``names`` drawn within 30 % of the base car's value."""
+    rng = np.random.default_rng(seed)
+    return {k: base_value(base, k) * rng.uniform(0.7, 1.3, n) for k in names}
+
+
+def _cars(base, table, travel):
+    names = list(table)
+    raw = {"base": {"valve_travel": travel}}
+    return [apply(base, names, [table[k][i] for k in names], raw) for i in range(len(table[names[0]]))]
+
+
+@pytest.mark.parametrize("travel", ["needed", "fixed"])
+@pytest.mark.parametrize("names", NAME_SETS, ids=["vehicle", "damper", "valve", "all"])
+def test_columns_pack_every_case_as_apply_makes_its_car(names, travel):
+    """Vehicle, damper and valve parameters written as columns (inverse masses, the valve's K, C,
+    travel and packed rates derived on the columns) give the packed rows of the cars apply makes."""
+    base = thesis_car(1)
+    table = _table(base, names, 300, seed=len(names))
+    packed = pack_columns(base, table, ROAD, valve_travel=travel)
+    params, _, _ = pack_many(_cars(base, table, travel), ROAD)
+    assert packed.valid.all()
+    assert np.array_equal(packed.params, params)
+
+
+@pytest.mark.parametrize("travel", ["needed", "fixed"])
+def test_run_columns_equals_run_batch_of_the_cars_to_the_bit(travel):
+    """Every summary metric of the columnar path equals run_batch's on the cars apply makes."""
+    base = thesis_car(1)
+    table = _table(base, PARAMETERS, 64, seed=7)
+    cars = _cars(base, table, travel)
+    met = run_batch(cars, ROAD, 0.2)
+    expected = Summary.columns_from_metrics(met, ROAD.final_height,
+                                            np.array([c.damper.valve.max_opening for c in cars]))
+    got = run_columns(base, table, ROAD, 0.2, valve_travel=travel, chunk_cases=40)  # two chunks
+    assert (got["status"] == "ok").all()
+    for metric in Summary.UNITS:
+        assert np.array_equal(got[metric], expected[metric].astype(float), equal_nan=True), metric
+
+
+def test_refused_cases_are_reported_as_apply_refuses_them_and_the_rest_run():
+    """A value a record refuses is held back by the columns' screen and goes through apply, whose
+    message it gets; the cases around it run as columns, equal to their cars' batch."""
+    base = thesis_car(1)
+    table = _table(base, ("vehicle.sprung_mass", "valve.mass", "valve.damping_ratio"), 6, seed=1)
+    table["vehicle.sprung_mass"][1] = -1.0
+    table["valve.damping_ratio"][4] = 20.0
+    got = run_columns(base, table, ROAD, 0.1, metrics=("max_jerk",))
+    assert list(got["status"]) == ["ok", "invalid", "ok", "ok", "invalid", "ok"]
+    names = list(table)
+    for i in (1, 4):
+        with pytest.raises(sr.errors.ParameterError) as refused:
+            apply(base, names, [table[k][i] for k in names], {})
+        assert got["message"][i] == str(refused.value)
+        assert np.isnan(got["max_jerk"][i])
+    ok = [0, 2, 3, 5]
+    cars = _cars(base, {k: v[ok] for k, v in table.items()}, "needed")
+    assert np.array_equal(got["max_jerk"][ok], [s.max_jerk for s in sr.simulate_batch(cars, ROAD, 0.1)])
+
+
+def test_a_base_car_without_valve_refuses_valve_columns_case_by_case():
+    base = thesis_car(3)
+    got = run_columns(base, {"valve.natural_frequency": np.array([50.0, 60.0])}, ROAD, 0.1, metrics=("max_jerk",))
+    assert list(got["status"]) == ["invalid", "invalid"]
+    assert "no valve" in got["message"][0]

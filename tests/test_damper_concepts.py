@@ -312,6 +312,31 @@ def _surface(states, out, law):
     return out[:, L.O_ACC_BODY] + mu * states[:, L.S_VX]
 
 
+@pytest.mark.parametrize("damper", [SkyhookDamper(C_MIN, C_MAX), AccelerationDrivenDamper(C_MIN, C_MAX)],
+                         ids=["two_state_skyhook", "add"])
+def test_rk4_converges_to_the_adaptive_reference_on_the_iso_road(damper):
+    """On 1 s of the ISO road (kinks on the steps' ends), RK4 and solve_ivp (DOP853, rtol 1e-10)
+    take the same branch path and RK4's error falls at fourth order.  The reference watches the
+    zeros of each factor of the law's switching function (x' and V for skyhook, x'' and V for
+    ADD: :func:`smoothride.solvers.adaptive.law_factors`); with the sign of their product alone
+    it missed ADD's c_max phases shorter than one of its steps (V turning positive, then x'' 0.9 ms
+    later, at t = 0.5237 s) and RK4 stayed 2.1e-4 m from it at every step.  Measured at 2^-11,
+    2^-12, 2^-13 s: skyhook 5.5e-10, 3.4e-11, 2.2e-12 (order 4.0); ADD 9.0e-9, 2.1e-10, 1.5e-11
+    (order 4.6)."""
+    road, duration = _iso_on_the_grid(), 1.0
+    ref = adaptive_solver.run(BASE.with_damper(damper), road, duration,
+                              sr.Adaptive(method="DOP853", rtol=1e-10, atol=1e-14, output_dt=2.0**-8))
+    assert np.count_nonzero(np.any(np.diff(ref[2], axis=0) != 0, axis=1)) >= 20  # it does switch
+    dts = (2.0**-11, 2.0**-12, 2.0**-13)
+    errors = []
+    for dt in dts:
+        times, states, _, _modes = _run(damper, road, duration, dt, round(2.0**-8 / dt))
+        assert np.allclose(times, ref[0], rtol=0, atol=1e-12)
+        errors.append(np.max(np.abs(states[:, L.S_X] - ref[1][:, L.S_X])))
+    order = np.polyfit(np.log(dts), np.log(errors), 1)[0]
+    assert order > 3.5 and errors[-1] < 1e-10, errors
+
+
 @pytest.mark.parametrize("road", ["step", "bump", "iso"])
 @pytest.mark.parametrize("law", list(ADD_LAWS))
 def test_add_laws_slide_on_their_surface_with_both_solvers(law, road):

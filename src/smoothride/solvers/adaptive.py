@@ -1,9 +1,15 @@
 """Adaptive reference solver: scipy's solve_ivp over the kernel's right-hand side, with events
 that locate the valve stops and the semi-active laws' switches exactly, and restarts at every
-road discontinuity."""
+road discontinuity.
+
+solve_ivp sees an event only where its function changes sign between the ends of a step, so a
+two-state law's branch phase shorter than a step would go unseen by the law's switch test alone:
+the zeros of each factor of the law's switching function are watched too (:func:`law_factors`),
+and at each the law is asked again."""
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,6 +28,8 @@ from smoothride.vehicles import QuarterCar
 _QUARTER_CARS_ONLY = "the adaptive solver runs quarter cars only; use RK4() for a half or full car"
 
 METHODS = ("LSODA", "Radau", "BDF", "RK45", "DOP853")
+#: event labels at and below this are the zeros of a semi-active law's factors (:func:`law_factors`)
+WATCH = -2
 
 
 @dataclass(frozen=True)
@@ -168,6 +176,57 @@ class _Budget:
                 f"(now {self.solver.rtol:g}), a shorter duration, RK4(), or raise max_evaluations / max_seconds")
 
 
+def law_factors(p) -> tuple[Callable[..., float], ...]:
+    """The continuous factors of a two-state semi-active law's switching function g (the law
+    commands c_max where g > 0, :func:`smoothride.kernel.concepts.law_branch`), each a function
+    of ``(s, ax)``: the state and the body acceleration.
+
+    g is a product (skyhook -x' V, groundhook y' V, ADD -x'' V; SH-ADD picks one of the first
+    and the last by the sign of (x'' - alpha x')(x'' + alpha x')), so it changes sign where one
+    factor does.  A branch phase shorter than the solver's step starts and ends at the zeros of
+    two different factors, which each change sign once within the step: ``solve_ivp`` sees both,
+    where the product (or its sign) changes twice and is seen by neither.
+
+    Parameters
+    ----------
+    p : ndarray
+        Packed parameters of one case [SI, entry by entry as smoothride.kernel.layout lists them].
+
+    Returns
+    -------
+    tuple of callable
+        ``f(s, ax)`` [m/s or m/s^2]; empty for a continuous or fixed law, or another damper.
+    """
+    if p[L.P_KIND] != L.DAMPER_SEMI_ACTIVE or p[L.P_GAIN] > 0.0 or p[L.P_CMIN] == p[L.P_CMAX]:
+        return ()
+    law = p[L.P_LAW]
+
+    def v_rel(s, ax):
+        return s[L.S_VY] - s[L.S_VX]
+
+    def vx(s, ax):
+        return s[L.S_VX]
+
+    def vy(s, ax):
+        return s[L.S_VY]
+
+    def acc(s, ax):
+        return ax
+
+    alpha = float(p[L.P_ALPHA])
+
+    def fast_up(s, ax):
+        return ax - alpha * s[L.S_VX]
+
+    def fast_down(s, ax):
+        return ax + alpha * s[L.S_VX]
+
+    table: dict[float, tuple[Callable[..., float], ...]] = {
+        L.LAW_SKYHOOK: (vx, v_rel), L.LAW_GROUNDHOOK: (vy, v_rel), L.LAW_ADD: (acc, v_rel),
+        L.LAW_SH_ADD: (vx, v_rel, acc, fast_up, fast_down)}
+    return table.get(law, ())
+
+
 def _terminal(event: Any, direction: int) -> Callable[..., float]:
     """``event`` marked as a terminal ``solve_ivp`` event that fires on crossings in ``direction``."""
     event.terminal, event.direction = True, direction
@@ -236,6 +295,8 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
     valves = [j for j in range(2) if p[L.P_VALVE1 + j * L.N_VALVE_PARAMS + L.V_ON] > 0.0]
     semi_active = p[L.P_KIND] == L.DAMPER_SEMI_ACTIVE
     switch = -1  # the "valve" of a semi-active switch event
+    factors = law_factors(p)  # and the zeros of the law's factors: WATCH - i for factor i
+    sides = [1.0] * len(factors)  # each factor's sign at the segment's start
 
     budget = _Budget(solver, duration)
 
@@ -264,7 +325,28 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
             # switch, which solve_ivp brackets to a few rounding errors of the time
             sw = lambda t, y: switch_margin(t, y, mode, p, rt, rz, ds, o)  # noqa: E731
             evs.append((switch, _terminal(sw, 1)))
+            for i, factor in enumerate(factors):
+                start = watched(factor, t, s)
+                if start == 0.0 or (mode[0] == L.SA_SLIDE and factor.__name__ != "v_rel"):
+                    continue  # at rest, or on the surface where the accelerations' factors sit at zero
+                sides[i] = math.copysign(1.0, start)
+                evs.append((WATCH - i, _terminal(lambda t, y, factor=factor: watched(factor, t, y), -int(sides[i]))))
         return evs
+
+    def watched(factor, t, y):
+        evaluate(t, y, mode, p, rt, rz, ds, o)
+        return factor(y, o[L.O_ACC_BODY])
+
+    def past_zero(sol, t_event, factor, before):
+        """``(time, state)`` just past the zero of ``factor`` located at ``t_event``, where its
+        sign is no longer ``before`` (probed on the dense output as :func:`past_switch`)."""
+        scale = max(abs(t_event), 1e-300)
+        for k in range(60):
+            t_probe = t_event + scale * 2.0 ** (k - 52)
+            y = sol.sol(t_probe)
+            if math.copysign(1.0, watched(factor, t_probe, y)) != before:
+                return t_probe, y
+        return t_event, sol.y[:, -1]
 
     def past_switch(sol, t_event):
         """``(time, state, branch, regime)`` just past a switch located at ``t_event`` (the bracket
@@ -312,7 +394,17 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
         s = sol.y[:, -1].copy()
         if sol.status == 1:
             k = min((i for i, te in enumerate(sol.t_events) if te.size), key=lambda i: sol.t_events[i][0])
-            if evs[k][0] == switch:
+            if evs[k][0] <= WATCH:  # a factor's zero: a switch only if the law says so there
+                i = WATCH - evs[k][0]
+                t_reached, y = past_zero(sol, t_reached, factors[i], sides[i])
+                s = np.array(y, dtype=float)
+                held = (int(mode[0]), int(mode[1]))
+                new = modes_at(t_reached, s, mode, p, rt, rz, np.empty(L.N_STATES), np.empty(L.N_OUTPUTS))
+                if new != held:
+                    mode[0], mode[1] = new
+                    if held[0] == L.SA_SLIDE:
+                        leave_surface(s, int(mode[0]), p)
+            elif evs[k][0] == switch:
                 sliding = mode[0] == L.SA_SLIDE
                 t_reached, y, (mode[0], mode[1]) = past_switch(sol, t_reached)
                 s = np.array(y, dtype=float)

@@ -7,6 +7,7 @@ Per size, in interleaved rounds: the whole sweep (``engine.run``: sampling, the 
 entry point, Parquet output, manifest) and the kernel alone on the same cases
 (``integrate_batch`` on the packed arrays, chunk by chunk as the sweep runs them); the best
 round of each, and the ratio sweep / kernel of the best rounds and of every round.
+Beside them, the path sweeps took before (a car per case, ``simulate_batch`` per chunk).
 ``--memory N`` runs sweeps of 10^4 .. N cases each in a fresh process and prints its peak RSS.
 """
 
@@ -81,6 +82,23 @@ def kernel_calls(s):
     return run
 
 
+def case_by_case(s):
+    """The path sweeps took before the columns: a car per case (``apply``), then ``simulate_batch``
+    per chunk (no Parquet, no manifest: a lower bound of that sweep's cost)."""
+    from smoothride.simulation import simulate_batch
+    from smoothride.studies.cases import base_car, road
+    from smoothride.studies.columns import apply
+
+    car, the_road = base_car(s.raw), road(s.raw)
+
+    def run() -> None:
+        for index in range(s.n_chunks):
+            _, rows = s.chunk(index)
+            simulate_batch([apply(car, s.names, row, s.raw) for row in rows], the_road, s.duration)
+
+    return run
+
+
 def cpu_model() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -108,21 +126,23 @@ def main() -> None:
     args = ap.parse_args()
     print(f"CPU: {cpu_model()}, {os.cpu_count()} cores; chunks of {CHUNK}, 1.0 s step responses of shock #1")
     timed(study(200, 100))  # compile / load the kernel outside the timings
-    print("cases      sweep [us/case]  kernel [us/case]  sweep/kernel (best/best; rounds)")
+    print("cases    sweep  kernel  case-by-case [us/case]   sweep/kernel best/best (median; rounds)   "
+          "case-by-case/kernel")
     n = 1000
     while n <= args.max:
         s = study(n)
-        kernel = kernel_calls(s)
-        sweep_t, kernel_t = [], []
+        kernel, old = kernel_calls(s), case_by_case(s)
+        sweep_t, kernel_t, old_t = [], [], []
         for _ in range(args.rounds):
             sweep_t.append(timed(s))
-            start = time.perf_counter()
-            kernel()
-            kernel_t.append(time.perf_counter() - start)
+            for call, times in ((kernel, kernel_t), (old, old_t)):
+                start = time.perf_counter()
+                call()
+                times.append(time.perf_counter() - start)
         rounds = [a / b for a, b in zip(sweep_t, kernel_t)]
-        print(f"{n:>8d}   {min(sweep_t) / n * 1e6:12.1f}   {min(kernel_t) / n * 1e6:14.1f}   "
-              f"{min(sweep_t) / min(kernel_t):8.3f}   (median {statistics.median(rounds):.3f}; "
-              f"{', '.join(f'{r:.3f}' for r in rounds)})")
+        print(f"{n:>8d} {min(sweep_t) / n * 1e6:7.1f} {min(kernel_t) / n * 1e6:7.1f} {min(old_t) / n * 1e6:8.1f}"
+              f"                {min(sweep_t) / min(kernel_t):6.3f} (median {statistics.median(rounds):.3f}; "
+              f"{', '.join(f'{r:.2f}' for r in rounds)})   {min(old_t) / min(kernel_t):6.3f}")
         n *= 10
     if args.memory:
         print("cases      peak RSS [MB] (a fresh process each)")

@@ -47,9 +47,9 @@ from typing import cast
 import numpy as np
 
 from smoothride.design.equations import valve_natural_frequency
-from smoothride.errors import ConfigError, ParameterError, SmoothrideError
+from smoothride.errors import ConfigError, ParameterError
 from smoothride.studies import fit
-from smoothride.studies.cases import apply, base_car, road
+from smoothride.studies.cases import base_car, road
 from smoothride.studies.spec import PARAMETERS, parse_study
 from smoothride.units import INCH, POUND_FORCE, quantity
 from smoothride.vehicles import QuarterCar
@@ -276,33 +276,18 @@ def peak_jerk(study: ThesisStudy, rows: np.ndarray, frequencies: np.ndarray, set
     ndarray
         Peak jerk of each row [m/s^3].
     """
-    from smoothride.simulation import simulate_batch
+    from smoothride.studies.columns import run_columns, sizing_options
 
     setup = setup or _setup(study)
     rows = np.atleast_2d(np.asarray(rows, dtype=float))
     frequencies = np.broadcast_to(np.asarray(frequencies, dtype=float), (rows.shape[0],))
-    out = np.full(rows.shape[0], np.nan)
-    cars, where = [], []
-    for i, (row, w) in enumerate(zip(rows, frequencies)):
-        try:
-            cars.append(apply(setup.car, setup.names, np.concatenate([row, setup.fixed, [w]]), setup.raw))
-            where.append(i)
-        except (ParameterError, ValueError):
-            pass
-    if not cars:
-        return out
-    try:
-        jerk = [s.max_jerk for s in simulate_batch(cars, setup.road, study.duration)]
-    except SmoothrideError:  # one bad case refuses the batch: run them one by one
-        jerk = []
-        for car in cars:
-            try:
-                jerk.append(simulate_batch([car], setup.road, study.duration)[0].max_jerk)
-            except SmoothrideError:
-                jerk.append(math.nan)
-    jerks = np.asarray(jerk, dtype=float)
-    out[where] = np.where(np.isfinite(jerks), jerks, np.nan)
-    return out
+    values = np.column_stack([rows, np.broadcast_to(np.asarray(setup.fixed, dtype=float),
+                                                    (rows.shape[0], len(setup.fixed))), frequencies])
+    travel, step = sizing_options(setup.raw)
+    result = run_columns(setup.car, {n: values[:, j] for j, n in enumerate(setup.names)}, setup.road,
+                         study.duration, valve_travel=travel, design_step=step, metrics=("max_jerk",))
+    jerk = result["max_jerk"]
+    return np.where(np.isfinite(jerk), jerk, np.nan)
 
 
 @dataclass(frozen=True)

@@ -2,14 +2,15 @@
 
 Pure, vectorised functions of SI inputs (eq. 2.14 is dimensionless: A/Ac and omega_2 in
 rad/s).  :mod:`smoothride.design.procedure` chains them into a complete design.  The valve's
-sizing squares omega_n as a product: ``x * x`` is rounded alike for a Python float and a numpy
-array, where ``x**2`` (the C library's pow for a float, numpy's square for an array) differs in
-the last bit for about one value in a thousand, so a study's cases sized column by column
-(:mod:`smoothride.studies.columns`) equal those sized one by one to the bit.
+sizing squares omega_n as a product (:func:`_squared`), rounded alike for a Python float and a
+numpy array, where ``x**2`` (the C library's pow for a float, numpy's square for an array)
+differs in the last bit for about one value in a thousand: a study's cases sized column by
+column (:mod:`smoothride.studies.columns`) equal those sized one by one to the bit.
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -49,6 +50,16 @@ EQ_2_14_RANGES = (
     ("tire_rate", 600 * POUND_FORCE / INCH, 1850 * POUND_FORCE / INCH, "N/m", "600-1850 lb/in"),
     ("unsprung_mass", 0.2 * _LB_S2_PER_IN, 0.55 * _LB_S2_PER_IN, "kg", "0.2-0.55 lb s^2/in"),
 )
+
+
+def _squared(x):
+    """``x * x``: rounded alike for a Python float and a numpy array (``x**2`` is the C library's
+    pow for a float, numpy's square for an array); a float that overflows raises as ``x**2``
+    does, an array follows numpy's error state."""
+    y = x * x
+    if type(y) is float and y == math.inf:
+        raise OverflowError(34, "Numerical result out of range")
+    return y
 
 
 class DesignRangeWarning(UserWarning):
@@ -277,7 +288,7 @@ def valve_spring_and_damping(mass, natural_frequency, damping_ratio=VALVE_DAMPIN
     damping : numeric
         C [N s/m].
     """
-    return mass * (natural_frequency * natural_frequency), 2.0 * damping_ratio * mass * natural_frequency
+    return mass * _squared(natural_frequency), 2.0 * damping_ratio * mass * natural_frequency
 
 
 def spring_deflection(design_acceleration, natural_frequency, gravity=STANDARD_GRAVITY):
@@ -297,7 +308,7 @@ def spring_deflection(design_acceleration, natural_frequency, gravity=STANDARD_G
     numeric
         r_max_t [m].
     """
-    return (design_acceleration + gravity) / (natural_frequency * natural_frequency)
+    return (design_acceleration + gravity) / _squared(natural_frequency)
 
 
 def initial_compression(spring_deflection, max_opening):
@@ -335,7 +346,7 @@ def required_travel(design_acceleration, natural_frequency):
     numeric
         A2 / omega_n^2 [m].
     """
-    return design_acceleration / (natural_frequency * natural_frequency)
+    return design_acceleration / _squared(natural_frequency)
 
 
 def check_closed_at_rest(initial_compression, natural_frequency, gravity=STANDARD_GRAVITY) -> None:
@@ -357,7 +368,7 @@ def check_closed_at_rest(initial_compression, natural_frequency, gravity=STANDAR
     ParameterError
         When the valve would hang open at rest.
     """
-    need = gravity / (natural_frequency * natural_frequency)
+    need = gravity / _squared(natural_frequency)
     if initial_compression < need * (1.0 - 1e-9):
         raise ParameterError(
             f"valve would be open at rest (eq. 2.18): initial compression r_i = {initial_compression:.4g} m "

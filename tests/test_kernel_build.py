@@ -82,7 +82,7 @@ def test_kernel_caches_are_stamped_with_every_kernel_source(tmp_path):
     it stamps with the hash of all kernel sources, and it leaves other modules alone."""
     from smoothride.kernel import batch, events, metrics, model, rk4, vehicle
 
-    for dispatcher in (model.evaluate, events.initial_modes, rk4.integrate, metrics.metrics_of, batch.integrate_batch,
+    for dispatcher in (model.evaluate, events.initial_modes, rk4.integrate, metrics.metrics_of, batch._batch,
                        vehicle.integrate):
         locator = dispatcher._cache._impl.locator
         assert isinstance(locator, compiler.KernelSourcesLocator)
@@ -161,3 +161,53 @@ def test_equation_map_names_functions_that_exist():
         module, _, attr = name.partition(".") if role == "func" else (name, "", "")
         target = importlib.import_module(f"smoothride.kernel.{module}")
         assert not attr or callable(getattr(target, attr)), name
+
+
+def _involved(a, b):
+    """A function with branches, a loop and redefined names, for the IR-copy test."""
+    c = a + b
+    for i in range(3):
+        if c > i:
+            c = c * 2.0
+        else:
+            a = a - c
+    return a + c
+
+
+def test_fast_scope_copies_make_the_copy_deepcopy_makes(monkeypatch):
+    """compiler._scope_deepcopy (numba's IR-copy speed-up) gives every block the copy the
+    generic deepcopy gives: the same statements, a new scope with the same variables (names,
+    versions, redefinitions), the block's variables those of the new scope, none of the old."""
+    import copy
+
+    from numba.core import ir
+    from numba.core.compiler import run_frontend
+
+    assert compiler.fast_scope_copies()
+    blocks = run_frontend(_involved).blocks
+    fast = {label: copy.deepcopy(block) for label, block in blocks.items()}
+    monkeypatch.delattr(ir.Scope, "__deepcopy__")
+    generic = {label: copy.deepcopy(block) for label, block in blocks.items()}
+    monkeypatch.undo()
+    assert ir.Scope.__deepcopy__ is compiler._scope_deepcopy
+    for label, block in blocks.items():
+        mine, theirs = fast[label], generic[label]
+        assert [str(s) for s in mine.body] == [str(s) for s in theirs.body] == [str(s) for s in block.body]
+        assert mine.scope is not block.scope
+        assert set(mine.scope.localvars._con) == set(theirs.scope.localvars._con) == set(block.scope.localvars._con)
+        assert dict(mine.scope.redefined) == dict(theirs.scope.redefined)
+        assert dict(mine.scope.var_redefinitions) == dict(theirs.scope.var_redefinitions)
+        for var in (v for stmt in mine.body for v in stmt.list_vars()):
+            assert var.scope is mine.scope
+            assert mine.scope.localvars.get(var.name) is var
+        originals = {id(v) for v in block.scope.localvars._con.values()}
+        assert not originals & {id(v) for v in mine.scope.localvars._con.values()}
+
+
+def test_fast_scope_copies_can_be_turned_off(monkeypatch):
+    from numba.core import ir
+
+    monkeypatch.delattr(ir.Scope, "__deepcopy__")
+    monkeypatch.setenv("SMOOTHRIDE_FAST_IR_COPY", "0")
+    assert not compiler.fast_scope_copies()
+    assert "__deepcopy__" not in vars(ir.Scope)

@@ -16,6 +16,7 @@ from numba import prange
 from smoothride.kernel.compiler import HOT, LANE, njit
 from smoothride.kernel.events import has_event, initial_modes
 from smoothride.kernel.layout import (
+    DAMPER_ORIFICE,
     N_METRICS,
     N_OUTPUTS,
     N_PARAMS,
@@ -86,7 +87,7 @@ def _row_moves(i, two_valves):
     return two_valves or i < S_R2 or i > S_VR2
 
 
-@njit(**HOT)
+@njit(**LANE)
 def _lane_stage(w, src, k, a, frictional, zrow, dst, full, two_valves, extras, concepts):
     """One RK4 stage for all lanes: ``tmp = src + a h k``, then ``dst = f(tmp)``.
 
@@ -123,7 +124,7 @@ def _lane_roads(w, kind):
         w[_W_ZE * LANES + l] = road_piecewise(t + h, kind, height, t0, rate)
 
 
-@njit(**HOT)
+@njit(**LANE)
 def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, concepts):
     """One RK4 step of every lane with its valve modes held; flags the lanes with an event.
 
@@ -196,6 +197,30 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, 
 
 
 @njit(**HOT)
+def _plain_step(w, rt, rz, frictional, piecewise, road_kind):
+    """:func:`_lane_step` of orifice and one-valve dampers (no down valve, no extras)."""
+    return _lane_step(w, rt, rz, False, piecewise, road_kind, False, False, False)
+
+
+@njit(**HOT)
+def _extras_step(w, rt, rz, frictional, piecewise, road_kind):
+    """:func:`_lane_step` of orifice and one-valve dampers with blow-off, friction or lift-off."""
+    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, False, True, False)
+
+
+@njit(**HOT)
+def _two_valves_step(w, rt, rz, frictional, piecewise, road_kind):
+    """:func:`_lane_step` of valve dampers with a down valve."""
+    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, False)
+
+
+@njit(**HOT)
+def _concept_step(w, rt, rz, frictional, piecewise, road_kind):
+    """:func:`_lane_step` of damper concepts (every part, each lane's damper read)."""
+    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, True)
+
+
+@njit(**HOT)
 def _lane_sample(w, l, t):
     """Add the current state of lane ``l`` (time ``t``) to its metrics."""
     metrics_update(w, _W_MET * LANES + l, LANES, t, w, _W_S * LANES + l, w, _W_O * LANES + l, w, _W_P * LANES + l)
@@ -243,13 +268,16 @@ def _lane_put(w, l, s, k1, m, o):
 
 
 @njit(cache=True, error_model="numpy")
-def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, lane_step, whole_state):
     """Integrate up to LANES cases side by side; their metrics go to ``met[cases]``.
 
     Every step of every case is computed as :func:`~smoothride.kernel.rk4.integrate` computes
     it: the lanes advance together with their own steps, a step with a valve event is redone
     for its lane by :func:`~smoothride.kernel.rk4.event_step`, and the steps a lane has beyond
-    the block's shortest run are done lane by lane at the end.
+    the block's shortest run are done lane by lane at the end.  ``lane_step`` is the lane step of the
+    block's variant (:data:`VARIANTS`): numba compiles this function for each variant's lane step
+    on its first use, and each step holds only its variant's parts.  ``whole_state`` says
+    whether every state row moves (a down valve or a damper concept may exist).
     """
     n_real = cases.shape[0]
     w = np.zeros(_W_ROWS * LANES)
@@ -260,9 +288,6 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
     o = np.empty(N_OUTPUTS)
     m = np.empty(N_VALVES, dtype=np.int64)
     frictional = False
-    two_valves = False
-    extras = False
-    concepts = False
     piecewise = True
     road_kind = int(params[cases[0], P_ROAD + R_KIND])
     common = n_steps[cases[0]]
@@ -272,9 +297,6 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
         for k in range(N_PARAMS):
             w[(_W_P + k) * LANES + l] = p[k]
         frictional = frictional or p[P_FC] > 0.0
-        two_valves = two_valves or p[P_VALVE2 + V_ON] > 0.0
-        extras = extras or p[P_FC] > 0.0 or p[P_LIFT] > 0.0 or p[P_FBO] < np.inf
-        concepts = concepts or p[P_KIND] != 0.0
         kind = int(p[P_ROAD + R_KIND])
         piecewise = piecewise and kind == road_kind and (kind == ROAD_STEP or kind == ROAD_RAMP or kind == ROAD_BUMP)
         common = min(common, n_steps[c])
@@ -289,20 +311,13 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
         for l in range(LANES):
             w[_W_T * LANES + l] = t0 + (step - 1) * w[_W_H * LANES + l]
         # the flags as constants in each call, so that each compiled step has only its parts
-        if concepts:  # a damper concept in the block: every part, each lane's damper read
-            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, True)
-        elif two_valves:
-            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, False)
-        elif extras:
-            n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, False, True, False)
-        else:
-            n_events = _lane_step(w, rt, rz, False, piecewise, road_kind, False, False, False)
+        n_events = lane_step(w, rt, rz, frictional, piecewise, road_kind)
         if n_events > 0:
             for l in range(LANES):
                 if w[_W_EV * LANES + l] != 0.0:
                     c = cases[min(l, n_real - 1)]
                     _lane_get(w, l, s, k1, m)
-                    _lane_stepped(w, l, s, two_valves or concepts, out, ds, o)
+                    _lane_stepped(w, l, s, whole_state, out, ds, o)
                     event_step(w[_W_T * LANES + l], s, m, dt[c], params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds,
                                True)
                     _lane_put(w, l, s, k1, m, o)
@@ -324,12 +339,53 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
+def _batch(order, s0, params, rt, rz, t0, dt, n_steps, met, lane_step, whole_state):
+    """The cases ``order`` (sorted by step count) in blocks of :func:`_run_block` with the lane
+    step ``lane_step``, on all cores."""
+    n_cases = order.shape[0]
+    for b in prange((n_cases + LANES - 1) // LANES):
+        _run_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met,
+                   lane_step, whole_state)
+
+
+#: the batch kernel's variants: each compiled (and cached) the first time a batch holds a case
+#: of its kind, so that a run compiles only the parts its dampers have
+VARIANTS = ("plain", "extras", "two_valves", "concepts")
+#: each variant's lane step, and whether every state row moves in it
+_STEPS = ((_plain_step, False), (_extras_step, False), (_two_valves_step, True), (_concept_step, True))
+
+
+def variants(params):
+    """The batch kernel's variant of each packed case (an index into :data:`VARIANTS`): the
+    damper concepts; else valve dampers with a down valve; else blow-off, Coulomb friction or
+    wheel lift-off; else the plain orifice and one-valve dampers.
+
+    Parameters
+    ----------
+    params : ndarray
+        Packed parameters [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(n_cases,
+        N_PARAMS)``.
+
+    Returns
+    -------
+    variant : ndarray of int
+        Index into :data:`VARIANTS` of each case.
+    """
+    concept = params[:, P_KIND] != DAMPER_ORIFICE
+    two_valves = params[:, P_VALVE2 + V_ON] > 0.0
+    extras = (params[:, P_FC] > 0.0) | (params[:, P_LIFT] > 0.0) | (params[:, P_FBO] < np.inf)
+    return np.where(concept, 3, np.where(two_valves, 2, np.where(extras, 1, 0)))
+
+
 def integrate_batch(s0, params, rt, rz, t0, dt, n_steps):
     """Integrate many cases in parallel and return their metrics, shape ``(n_cases, N_METRICS)``.
 
     ``s0`` is ``(n_cases, N_STATES)``, ``params`` ``(n_cases, N_PARAMS)``; ``dt`` and
     ``n_steps`` are per case.  Every step of every case is a metric sample.  Cases are sorted
-    by their step count and run in blocks of ``LANES`` (see :func:`_run_block`).
+    by their step count and run in blocks of ``LANES`` (see :func:`_run_block`), each variant
+    (:func:`variants`) in a kernel of its own, compiled (and cached) the first time a batch
+    holds a case of it: a sweep of one-valve dampers never compiles the down valve's, the
+    extras' or the concepts' code.
 
     Parameters
     ----------
@@ -356,10 +412,12 @@ def integrate_batch(s0, params, rt, rz, t0, dt, n_steps):
         The metrics [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(n_cases,
         N_METRICS)``.
     """
-    n_cases = s0.shape[0]
-    met = np.empty((n_cases, N_METRICS))
-    order = np.argsort(n_steps, kind="mergesort")
-    n_blocks = (n_cases + LANES - 1) // LANES
-    for b in prange(n_blocks):
-        _run_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met)
+    n_steps = np.asarray(n_steps, dtype=np.int64)
+    met = np.empty((s0.shape[0], N_METRICS))
+    variant = variants(params)
+    for v, (lane_step, whole_state) in enumerate(_STEPS):
+        cases = np.flatnonzero(variant == v)
+        if cases.size:
+            order = cases[np.argsort(n_steps[cases], kind="mergesort")]
+            _batch(order, s0, params, rt, rz, t0, dt, n_steps, met, lane_step, whole_state)
     return met

@@ -914,6 +914,45 @@ def evaluate_case(t, s, mode, p, rt, rz, ds, o, full):
     full : bool
         Whether the per-sample outputs are written too.
     """
+    if p[P_KIND] != DAMPER_ORIFICE:  # a damper concept: called, so that its code is compiled once
+        concept_case(t, s, mode, p, rt, rz, ds, o, full)
+        return
+    z = road_height(t, p, 0, 1, rt, rz)
+    friction = friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
+    evaluate_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, full, True, True, False, 0.0)
+
+
+@njit(**HOT)
+def concept_case(t, s, mode, p, rt, rz, ds, o, full):
+    """:func:`evaluate_case` for a damper concept (``P_KIND`` not the orifice): not inlined, so
+    that the concepts' right-hand side (:func:`concept_at`) is compiled once, not into each of
+    RK4's stages; a valve damper's single run never reaches it.
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    s : ndarray
+        State of one case [SI, entry by entry as smoothride.kernel.layout lists them] (``S_*``), shape
+        ``(N_STATES,)``.
+    mode : ndarray of int
+        The semi-active damper's branch and rate regime, shape ``(N_VALVES,)``.
+    p : ndarray
+        Packed parameters of one case [SI, entry by entry as smoothride.kernel.layout lists them], shape
+        ``(N_PARAMS,)``.
+    rt : ndarray
+        Sample times of a sampled road [s] (not read for the other roads).
+    rz : ndarray
+        Road heights at ``rt`` [m].
+    ds : ndarray
+        Written: the state's derivative [SI per s, entry by entry as smoothride.kernel.layout lists the
+        states].
+    o : ndarray
+        Written with ``full``: the per-sample outputs [SI, entry by entry as smoothride.kernel.layout lists
+        them].
+    full : bool
+        Whether the per-sample outputs are written too.
+    """
     z = road_height(t, p, 0, 1, rt, rz)
     friction = friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
     zr = road_rate(t, p, 0, 1, rt, rz) if (full and p[P_KIND] == DAMPER_INERTER_PARALLEL) else 0.0

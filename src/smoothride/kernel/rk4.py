@@ -73,15 +73,15 @@ def rk4_step(t, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
         Written: the derivative at the step's end [SI per s].
     """
     n = s.shape[0]
-    for i in range(n):
-        tmp[i] = s[i] + 0.5 * h * k1[i]
-    evaluate_case(t + 0.5 * h, tmp, mode, p, rt, rz, k2, k2, False)
-    for i in range(n):
-        tmp[i] = s[i] + 0.5 * h * k2[i]
-    evaluate_case(t + 0.5 * h, tmp, mode, p, rt, rz, k3, k3, False)
-    for i in range(n):
-        tmp[i] = s[i] + h * k3[i]
-    evaluate_case(t + h, tmp, mode, p, rt, rz, k4, k4, False)
+    # the three stages tmp = s + a h k in one loop, so that the right-hand side is compiled into
+    # this step twice, not four times (a h is 0.5 h, 0.5 h, then h: 1.0 * h is h to the bit)
+    for stage in range(3):
+        k_in = k1 if stage == 0 else (k2 if stage == 1 else k3)
+        k_out = k2 if stage == 0 else (k3 if stage == 1 else k4)
+        ah = 1.0 * h if stage == 2 else 0.5 * h
+        for i in range(n):
+            tmp[i] = s[i] + ah * k_in[i]
+        evaluate_case(t + ah, tmp, mode, p, rt, rz, k_out, k_out, False)
     for i in range(n):
         out[i] = s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     evaluate_case(t + h, out, mode, p, rt, rz, ds, o, True)

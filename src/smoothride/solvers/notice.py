@@ -11,7 +11,9 @@ import time
 
 #: about how long each top-level kernel takes to compile on a 2-core machine [s] (measured, see
 #: docs/performance.md); others are announced without an estimate
-COMPILE_SECONDS = {"integrate": 20, "integrate_batch": 60, "quartic_moduli": 3, "evaluate": 10}
+COMPILE_SECONDS = {"integrate": 15, "_batch": 35, "quartic_moduli": 3, "evaluate": 10}
+#: the words for a kernel whose function name says little
+NAMES = {"_batch": "the batch kernel"}
 
 _installed = False
 
@@ -33,6 +35,7 @@ def announce_compiling() -> None:
                 self.name = getattr(getattr(dispatcher, "py_func", None), "__name__", "kernel")
                 self.start = time.perf_counter()
                 about = COMPILE_SECONDS.get(self.name)
+                self.name = NAMES.get(self.name, self.name)
                 sys.stderr.write(f"smoothride: compiling {self.name} (first run only"
                                  f"{f', about {about} s' if about else ''}) ...\n")
                 sys.stderr.flush()

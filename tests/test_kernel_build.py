@@ -82,7 +82,7 @@ def test_kernel_caches_are_stamped_with_every_kernel_source(tmp_path):
     it stamps with the hash of all kernel sources, and it leaves other modules alone."""
     from smoothride.kernel import batch, events, metrics, model, rk4, vehicle
 
-    for dispatcher in (model.evaluate, events.initial_modes, rk4.integrate, metrics.metrics_of, batch._batch,
+    for dispatcher in (model.evaluate, events.initial_modes, rk4.integrate, metrics.metrics_of, batch._plain_batch,
                        vehicle.integrate):
         locator = dispatcher._cache._impl.locator
         assert isinstance(locator, compiler.KernelSourcesLocator)

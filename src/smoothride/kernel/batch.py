@@ -197,30 +197,6 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, 
 
 
 @njit(**HOT)
-def _plain_step(w, rt, rz, frictional, piecewise, road_kind):
-    """:func:`_lane_step` of orifice and one-valve dampers (no down valve, no extras)."""
-    return _lane_step(w, rt, rz, False, piecewise, road_kind, False, False, False)
-
-
-@njit(**HOT)
-def _extras_step(w, rt, rz, frictional, piecewise, road_kind):
-    """:func:`_lane_step` of orifice and one-valve dampers with blow-off, friction or lift-off."""
-    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, False, True, False)
-
-
-@njit(**HOT)
-def _two_valves_step(w, rt, rz, frictional, piecewise, road_kind):
-    """:func:`_lane_step` of valve dampers with a down valve."""
-    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, False)
-
-
-@njit(**HOT)
-def _concept_step(w, rt, rz, frictional, piecewise, road_kind):
-    """:func:`_lane_step` of damper concepts (every part, each lane's damper read)."""
-    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, True)
-
-
-@njit(**HOT)
 def _lane_sample(w, l, t):
     """Add the current state of lane ``l`` (time ``t``) to its metrics."""
     metrics_update(w, _W_MET * LANES + l, LANES, t, w, _W_S * LANES + l, w, _W_O * LANES + l, w, _W_P * LANES + l)
@@ -267,17 +243,16 @@ def _lane_put(w, l, s, k1, m, o):
         w[(_W_MODE + j) * LANES + l] = float(m[j])
 
 
-@njit(cache=True, error_model="numpy")
-def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, lane_step, whole_state):
+@njit(**LANE)
+def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extras, concepts):
     """Integrate up to LANES cases side by side; their metrics go to ``met[cases]``.
 
     Every step of every case is computed as :func:`~smoothride.kernel.rk4.integrate` computes
     it: the lanes advance together with their own steps, a step with a valve event is redone
     for its lane by :func:`~smoothride.kernel.rk4.event_step`, and the steps a lane has beyond
-    the block's shortest run are done lane by lane at the end.  ``lane_step`` is the lane step of the
-    block's variant (:data:`VARIANTS`): numba compiles this function for each variant's lane step
-    on its first use, and each step holds only its variant's parts.  ``whole_state`` says
-    whether every state row moves (a down valve or a damper concept may exist).
+    the block's shortest run are done lane by lane at the end.  ``two_valves``, ``extras`` and
+    ``concepts`` are the block's variant (:data:`VARIANTS`), constants at each call (the
+    ``_*_block`` functions), so that numba compiles each variant with its own parts only.
     """
     n_real = cases.shape[0]
     w = np.zeros(_W_ROWS * LANES)
@@ -311,13 +286,13 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, lane_step, whole
         for l in range(LANES):
             w[_W_T * LANES + l] = t0 + (step - 1) * w[_W_H * LANES + l]
         # the flags as constants in each call, so that each compiled step has only its parts
-        n_events = lane_step(w, rt, rz, frictional, piecewise, road_kind)
+        n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, concepts)
         if n_events > 0:
             for l in range(LANES):
                 if w[_W_EV * LANES + l] != 0.0:
                     c = cases[min(l, n_real - 1)]
                     _lane_get(w, l, s, k1, m)
-                    _lane_stepped(w, l, s, whole_state, out, ds, o)
+                    _lane_stepped(w, l, s, two_valves or concepts, out, ds, o)
                     event_step(w[_W_T * LANES + l], s, m, dt[c], params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds,
                                True)
                     _lane_put(w, l, s, k1, m, o)
@@ -338,21 +313,69 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, lane_step, whole
             met[c, i] = w[(_W_MET + i) * LANES + l]
 
 
+@njit(cache=True, error_model="numpy")
+def _plain_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+    """:func:`_run_block` of orifice and one-valve dampers (no down valve, no extras)."""
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, False, False, False)
+
+
+@njit(cache=True, error_model="numpy")
+def _extras_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+    """:func:`_run_block` of orifice and one-valve dampers with blow-off, friction or lift-off."""
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, False, True, False)
+
+
+@njit(cache=True, error_model="numpy")
+def _two_valves_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+    """:func:`_run_block` of valve dampers with a down valve."""
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, True, True, False)
+
+
+@njit(cache=True, error_model="numpy")
+def _concept_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+    """:func:`_run_block` of damper concepts (every part, each lane's damper read)."""
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, True, True, True)
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
-def _batch(order, s0, params, rt, rz, t0, dt, n_steps, met, lane_step, whole_state):
-    """The cases ``order`` (sorted by step count) in blocks of :func:`_run_block` with the lane
-    step ``lane_step``, on all cores."""
+def _plain_batch(order, s0, params, rt, rz, t0, dt, n_steps, met):
+    """The cases ``order`` (sorted by step count) in blocks of :func:`_plain_block`, on all cores."""
     n_cases = order.shape[0]
     for b in prange((n_cases + LANES - 1) // LANES):
-        _run_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met,
-                   lane_step, whole_state)
+        _plain_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _extras_batch(order, s0, params, rt, rz, t0, dt, n_steps, met):
+    """The cases ``order`` (sorted by step count) in blocks of :func:`_extras_block`, on all cores."""
+    n_cases = order.shape[0]
+    for b in prange((n_cases + LANES - 1) // LANES):
+        _extras_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _two_valves_batch(order, s0, params, rt, rz, t0, dt, n_steps, met):
+    """The cases ``order`` (sorted by step count) in blocks of :func:`_two_valves_block`, on all cores."""
+    n_cases = order.shape[0]
+    for b in prange((n_cases + LANES - 1) // LANES):
+        _two_valves_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps,
+                          met)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _concept_batch(order, s0, params, rt, rz, t0, dt, n_steps, met):
+    """The cases ``order`` (sorted by step count) in blocks of :func:`_concept_block`, on all cores."""
+    n_cases = order.shape[0]
+    for b in prange((n_cases + LANES - 1) // LANES):
+        _concept_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met)
 
 
 #: the batch kernel's variants: each compiled (and cached) the first time a batch holds a case
-#: of its kind, so that a run compiles only the parts its dampers have
+#: of its kind, so that a run compiles only the parts its dampers have (a variant's kernel is
+#: a function of its own, not one function specialised on an argument: numba's cache cannot
+#: keep a specialisation on a compiled function passed as an argument across processes)
 VARIANTS = ("plain", "extras", "two_valves", "concepts")
-#: each variant's lane step, and whether every state row moves in it
-_STEPS = ((_plain_step, False), (_extras_step, False), (_two_valves_step, True), (_concept_step, True))
+_KERNELS = (_plain_batch, _extras_batch, _two_valves_batch, _concept_batch)
 
 
 def variants(params):
@@ -415,9 +438,9 @@ def integrate_batch(s0, params, rt, rz, t0, dt, n_steps):
     n_steps = np.asarray(n_steps, dtype=np.int64)
     met = np.empty((s0.shape[0], N_METRICS))
     variant = variants(params)
-    for v, (lane_step, whole_state) in enumerate(_STEPS):
+    for v, kernel in enumerate(_KERNELS):
         cases = np.flatnonzero(variant == v)
         if cases.size:
             order = cases[np.argsort(n_steps[cases], kind="mergesort")]
-            _batch(order, s0, params, rt, rz, t0, dt, n_steps, met, lane_step, whole_state)
+            kernel(order, s0, params, rt, rz, t0, dt, n_steps, met)
     return met

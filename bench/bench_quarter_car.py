@@ -1,6 +1,8 @@
 """Benchmark: N step responses of shock #1 with randomly perturbed parameters.
 
-Prints simulations per second for the batch kernel on all cores (alone, packed arrays in and
+Prints the CPU model, the instruction set and lanes the kernel was compiled for, the flops of one
+step (``bench/flops.py``) and the achieved GFLOP/s against the machine's peak, and simulations
+per second for the batch kernel on all cores (alone, packed arrays in and
 metrics out, and through ``simulate_batch``, which adds packing the cars and making their
 summaries in Python), the single-run kernel (through ``simulate``) and scipy's solve_ivp (LSODA,
 rtol 1e-6) on a subset, their ratios measured in this run, and the peak-jerk agreement with a tight-tolerance adaptive
@@ -20,9 +22,10 @@ import time
 from dataclasses import replace
 
 import numpy as np
+from flops import cpu_mhz, cpu_model, instruction_set, peak_gflops, step_operations
 
 import smoothride as sr
-from smoothride.kernel.batch import integrate_batch
+from smoothride.kernel.batch import LANES, integrate_batch
 from smoothride.kernel.layout import N_STATES
 from smoothride.presets import thesis_car
 from smoothride.solvers.packing import pack_many
@@ -118,6 +121,16 @@ def main() -> None:
               f"per round {', '.join(f'{r:.0f}x' for r in ratios)}")
     print(f"peak jerk vs tight adaptive (rtol 1e-10), worst of {len(subset)}: batch {err_batch:.3%}, "
           f"solve_ivp rtol 1e-6 {err_ivp:.3%}")
+    isa, width = instruction_set()
+    ops = step_operations()
+    cores, mhz = os.cpu_count() or 1, cpu_mhz()
+    achieved = best["kernel"] * float(np.mean(n_steps)) * ops["flops"] * 1e-9
+    peak = peak_gflops(cores, width, mhz)
+    print(f"CPU: {cpu_model()} ({mhz:.0f} MHz nominal), {cores} cores; compiled for {isa} "
+          f"({width} doubles a vector), {LANES} lanes")
+    print(f"one step: {ops['flops']} flops ({ops.get('div', 0)} of them divisions; bench/flops.py); batch kernel "
+          f"{achieved:.1f} GFLOP/s = {achieved / peak:.0%} of the {peak:.0f} GFLOP/s peak "
+          f"({cores} cores x {mhz / 1000:.2f} GHz x {width} doubles x 2 FMA units x 2)")
     assert all(abs(s.max_jerk - b.max_jerk) <= 1e-9 * abs(b.max_jerk) for s, b in zip(single, batch))
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import prange
 
-from smoothride.kernel.compiler import HOT, LANE, njit
+from smoothride.kernel.compiler import HOT, LANE, batch_lanes, njit
 from smoothride.kernel.events import has_event, initial_modes
 from smoothride.kernel.layout import (
     DAMPER_ORIFICE,
@@ -52,8 +52,9 @@ from smoothride.kernel.model import (
 )
 from smoothride.kernel.rk4 import event_step
 
-#: cases integrated side by side; the loops over them are what the compiler vectorises
-LANES = 32
+#: cases integrated side by side (per instruction set, see compiler.batch_lanes); the loops over
+#: them are what the compiler vectorises
+LANES = batch_lanes()
 # rows of a block's work array (each row holds one quantity for the LANES cases)
 _W_S = 0  # state at the start of the step
 _W_K1 = _W_S + N_STATES  # derivative there (first same as last)
@@ -197,6 +198,30 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, 
 
 
 @njit(**HOT)
+def _plain_step(w, rt, rz, piecewise, road_kind):
+    """:func:`_lane_step` of orifice and one-valve dampers (no down valve, no extras)."""
+    return _lane_step(w, rt, rz, False, piecewise, road_kind, False, False, False)
+
+
+@njit(**HOT)
+def _extras_step(w, rt, rz, frictional, piecewise, road_kind):
+    """:func:`_lane_step` of orifice and one-valve dampers with blow-off, friction or lift-off."""
+    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, False, True, False)
+
+
+@njit(**HOT)
+def _two_valves_step(w, rt, rz, frictional, piecewise, road_kind):
+    """:func:`_lane_step` of valve dampers with a down valve."""
+    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, False)
+
+
+@njit(**HOT)
+def _concept_step(w, rt, rz, frictional, piecewise, road_kind):
+    """:func:`_lane_step` of damper concepts (every part, each lane's damper read)."""
+    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, True)
+
+
+@njit(**HOT)
 def _lane_sample(w, l, t):
     """Add the current state of lane ``l`` (time ``t``) to its metrics."""
     metrics_update(w, _W_MET * LANES + l, LANES, t, w, _W_S * LANES + l, w, _W_O * LANES + l, w, _W_P * LANES + l)
@@ -285,8 +310,16 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
     for step in range(1, common + 1):
         for l in range(LANES):
             w[_W_T * LANES + l] = t0 + (step - 1) * w[_W_H * LANES + l]
-        # the flags as constants in each call, so that each compiled step has only its parts
-        n_events = _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, concepts)
+        # each variant's lane step is a function of its own (not inlined here: the loops over
+        # the lanes vectorise in a function of that size); the constants leave one call
+        if concepts:
+            n_events = _concept_step(w, rt, rz, frictional, piecewise, road_kind)
+        elif two_valves:
+            n_events = _two_valves_step(w, rt, rz, frictional, piecewise, road_kind)
+        elif extras:
+            n_events = _extras_step(w, rt, rz, frictional, piecewise, road_kind)
+        else:
+            n_events = _plain_step(w, rt, rz, piecewise, road_kind)
         if n_events > 0:
             for l in range(LANES):
                 if w[_W_EV * LANES + l] != 0.0:

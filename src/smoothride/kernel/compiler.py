@@ -16,6 +16,13 @@ code), and ``SMOOTHRIDE_PREFER_512_BIT=0`` turns it off.  It takes effect only i
 made a compiled function in the process yet (numba fixes its CPU features with its first one;
 otherwise numba's choice stands).
 
+Lanes.  The batch kernel integrates :func:`batch_lanes` cases side by side: the lane count that
+won on each instruction set in ``bench/bench_lanes.py`` (8, 16 and 32 lanes measured on the
+same machine compiling for AVX-512 and, with ``NUMBA_CPU_NAME=haswell``, for AVX2 only; see
+docs/performance.md), chosen from the features numba compiles for; ``SMOOTHRIDE_LANES``
+overrides it (the lane count is part of the cache stamp, so a kernel compiled for another
+count is never loaded).
+
 IR copies.  numba inlines an ``inline="always"`` function (the lane and stage functions of the
 batch kernel, the model's right-hand side in RK4's stages) by deep-copying the callee's IR one
 block at a time, and every block's copy deep-copies the function's whole variable scope again,
@@ -132,15 +139,62 @@ def fast_scope_copies() -> bool:
     return True
 
 
+#: the batch kernel's lanes on each instruction set (bench/bench_lanes.py, docs/performance.md)
+LANES_BY_ISA = {"avx512": 32, "avx2": 16, "other": 16}
+#: the lane counts the batch kernel may be compiled with
+LANE_CHOICES = (8, 16, 32, 64)
+
+
+def compiled_features() -> str:
+    """The CPU features numba compiles for in this process (after :func:`configure`).
+
+    Returns
+    -------
+    features : str
+        LLVM's feature string, e.g. ``"+avx2,+avx512f,..."``.
+    """
+    from numba.core.registry import cpu_target
+
+    configure()
+    return cpu_target.target_context.codegen().magic_tuple()[2]
+
+
+def batch_lanes() -> int:
+    """The batch kernel's lane count: ``SMOOTHRIDE_LANES`` if set, else :data:`LANES_BY_ISA`
+    for the widest vector instructions numba compiles for.
+
+    Returns
+    -------
+    lanes : int
+        Cases integrated side by side.
+
+    Raises
+    ------
+    ValueError
+        When ``SMOOTHRIDE_LANES`` is not one of :data:`LANE_CHOICES`.
+    """
+    chosen = os.environ.get("SMOOTHRIDE_LANES", "").strip()
+    if chosen:
+        if chosen not in {str(n) for n in LANE_CHOICES}:
+            raise ValueError(f"SMOOTHRIDE_LANES = {chosen!r}: the batch kernel's lanes must be one of "
+                             f"{', '.join(map(str, LANE_CHOICES))}")
+        return int(chosen)
+    features = compiled_features()
+    isa = "avx512" if "+avx512f" in features else "avx2" if "+avx2" in features else "other"
+    return LANES_BY_ISA[isa]
+
+
 def kernel_sources_hash() -> str:
-    """SHA-256 of every source file of this package, in name order (the cache stamp).
+    """SHA-256 of every source file of this package, in name order, and of the lane count
+    override ``SMOOTHRIDE_LANES`` (the cache stamp).
 
     Returns
     -------
     digest : str
         The hexadecimal digest.
     """
-    return hashlib.sha256(b"".join(f.read_bytes() for f in sorted(_KERNEL_DIR.glob("*.py")))).hexdigest()
+    lanes = os.environ.get("SMOOTHRIDE_LANES", "").strip().encode()
+    return hashlib.sha256(b"".join(f.read_bytes() for f in sorted(_KERNEL_DIR.glob("*.py"))) + lanes).hexdigest()
 
 
 class KernelSourcesLocator(caching._CacheLocator):

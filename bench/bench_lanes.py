@@ -2,8 +2,9 @@
 
 Runs ``integrate_batch`` on the quarter-car benchmark's cases (shock #1's step, parameters
 perturbed by U(0.9, 1.1), 1 s) in subprocesses that compile the kernel with 8, 16 and 32 lanes
-(``SMOOTHRIDE_LANES``) for this machine's own instructions and for AVX2 only
-(``NUMBA_CPU_NAME=haswell``, which an AVX-512 machine runs too), in interleaved rounds, and
+(``SMOOTHRIDE_LANES``) for this machine's own instructions and for AVX2 only (numba told the
+host's features with every AVX-512 feature off, ``NUMBA_CPU_FEATURES``: code an AVX2 machine
+runs, which an AVX-512 machine runs too), in interleaved rounds, and
 prints simulations/s and each count's speed relative to the default of that instruction set
 (``smoothride.kernel.compiler.LANES_BY_ISA``).  The first round of each setting compiles
 (about half a minute each; the cache is kept in ``--cache``).
@@ -48,11 +49,23 @@ print(json.dumps({"lanes": LANES, "isa": instruction_set()[0], "rate": best}))
 """
 
 
+def _avx2_features() -> str:
+    """This host's CPU features for LLVM with every AVX-512 feature turned off."""
+    import llvmlite.binding as llvm
+
+    features = llvm.get_host_cpu_features()
+    for name in list(features):
+        if name.startswith(("avx512", "avx10", "amx")):
+            features[name] = False
+    return features.flatten()
+
+
 def _run(lanes: int, isa: str, n: int, cache: str) -> dict:
     env = {**os.environ, "SMOOTHRIDE_LANES": str(lanes), "NUMBA_CACHE_DIR": cache, "SMOOTHRIDE_QUIET": "1"}
-    env.pop("NUMBA_CPU_NAME", None)
+    for name in ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES"):
+        env.pop(name, None)
     if isa == "avx2":
-        env["NUMBA_CPU_NAME"] = "haswell"
+        env["NUMBA_CPU_FEATURES"] = _avx2_features()
     code = _RUN % {"bench": os.path.dirname(os.path.abspath(__file__)), "n": n}
     done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     return json.loads(done.stdout.strip().splitlines()[-1])

@@ -139,8 +139,9 @@ def fast_scope_copies() -> bool:
     return True
 
 
-#: the batch kernel's lanes on each instruction set (bench/bench_lanes.py, docs/performance.md)
-LANES_BY_ISA = {"avx512": 32, "avx2": 16, "other": 16}
+#: the batch kernel's lanes on each instruction set (bench/bench_lanes.py, docs/performance.md:
+#: 32 won on AVX-512 and on AVX2 code alike; other instruction sets were not measured)
+LANES_BY_ISA = {"avx512": 32, "avx2": 32, "other": 32}
 #: the lane counts the batch kernel may be compiled with
 LANE_CHOICES = (8, 16, 32, 64)
 

@@ -142,9 +142,9 @@ def cpu_mhz() -> float:
 
 def instruction_set() -> tuple[str, int]:
     """The widest vector instruction set numba compiles for here, and its doubles per vector."""
-    from numba.core.registry import cpu_target
+    from smoothride.kernel.compiler import compiled_features
 
-    features = cpu_target.target_context.codegen().magic_tuple()[2]
+    features = compiled_features()
     if "+avx512f" in features:
         return "AVX-512", 8
     if "+avx2" in features:

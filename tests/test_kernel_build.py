@@ -183,6 +183,8 @@ def test_fast_scope_copies_make_the_copy_deepcopy_makes(monkeypatch):
     from numba.core import ir
     from numba.core.compiler import run_frontend
 
+    if "__deepcopy__" in vars(ir.Scope) and ir.Scope.__deepcopy__ is not compiler._scope_deepcopy:
+        pytest.skip("this numba copies its scopes itself: smoothride's copy is not applied")
     assert compiler.fast_scope_copies()
     blocks = run_frontend(_involved).blocks
     fast = {label: copy.deepcopy(block) for label, block in blocks.items()}

@@ -316,6 +316,17 @@ def test_page_loads_with_no_console_error_and_no_external_request(session, tmp_p
     assert errors == []
 
 
+def _wait_for_value(page, read, expected):
+    """``read()`` once it equals ``expected`` (the page may still be drawing what it was sent), or its
+    last value after the timeout, for the caller's assertion to show what differs."""
+    deadline = time.monotonic() + TIMEOUT_MS / 1000
+    now = read()
+    while now != expected and time.monotonic() < deadline:
+        page.wait_for_timeout(50)
+        now = read()
+    return now
+
+
 def _model_data(page, name: str, column: str) -> list:
     return page.evaluate(f"() => Array.from(Bokeh.documents[0].get_model_by_name({name!r}).data[{column!r}])")
 
@@ -357,7 +368,7 @@ def test_the_concepts_view_shows_the_fronts_and_a_picked_points_response(session
         fronts = {f["concept"]: [p["tire_load_ratio"] for p in f["points"]] for f in doc["fronts"] if f["key"] == key}
         return {c: fronts.get(c, []) for c in names}
 
-    shown = _fronts_shown(page, names)
+    shown = _wait_for_value(page, lambda: _fronts_shown(page, names), ours("iso8608:C@80km/h"))
     assert shown == ours("iso8608:C@80km/h") and sum(map(bool, shown.values())) >= 5
     tuned = "concept:tuned"
     assert _model_data(page, tuned, "body_jerk") == []
@@ -381,7 +392,7 @@ def test_the_concepts_view_shows_the_fronts_and_a_picked_points_response(session
     _wait_for_change(page, picked[1], lambda: _model_data(page, tuned, "body_jerk"), "the jerk on seed 1")
     page.locator(".sr-road-case select").first.select_option(label="edge at 32 km/h")
     sync_api.expect(page.locator(".sr-concept-title")).to_contain_text("Pick a point", timeout=TIMEOUT_MS)
-    shown = _fronts_shown(page, names)
+    shown = _wait_for_value(page, lambda: _fronts_shown(page, names), ours("edge@32km/h"))
     assert shown == ours("edge@32km/h")
     _click_front_point(page, next(c for c in names if shown[c]), 0)
     sync_api.expect(page.locator(".sr-concept-title")).to_contain_text("on edge@32km/h, seed 0", timeout=TIMEOUT_MS)

@@ -455,9 +455,9 @@ def build_response(times, states, modes, p, rt, rz, label: str, info: dict, fina
         :func:`_concept_signals`), and the summary.
     """
     from smoothride.kernel.metrics import metrics_of
-    from smoothride.kernel.model import outputs
+    from smoothride.kernel.model import concepts_of, outputs
 
-    out = outputs(times, states, modes, p, rt, rz)
+    out = outputs(times, states, modes, p, rt, rz, concepts_of(p))
     signals = {
         "body_displacement": states[:, L.S_X],
         "body_velocity": states[:, L.S_VX],
@@ -481,7 +481,7 @@ def build_response(times, states, modes, p, rt, rz, label: str, info: dict, fina
     if p[L.P_VALVE2 + L.V_ON] > 0.0:
         signals["down_valve_opening"] = states[:, L.S_R2]
     signals.update(_concept_signals(states, p))
-    met = metrics_of(times, states, modes, p, rt, rz)
+    met = metrics_of(times, states, modes, p, rt, rz, concepts_of(p))
     summary = Summary.from_metrics(met, final_road_height, travel)
     return Response(time=times, signals=signals, summary_data=summary, label=label, info=info)
 

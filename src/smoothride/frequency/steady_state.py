@@ -239,7 +239,7 @@ def sine_steady_state(car: QuarterCar, amplitude: float, angular_frequency: floa
     the cycles are those of one continuous run; only a switching semi-active damper, whose
     actuator the kernel restarts at c_min, is rerun from rest over ever more cycles.
     """
-    from smoothride.kernel.model import outputs
+    from smoothride.kernel.model import concepts_of, outputs
     from smoothride.kernel.rk4 import integrate
     from smoothride.response import build_response
     from smoothride.solvers.notice import announce_compiling
@@ -261,7 +261,7 @@ def sine_steady_state(car: QuarterCar, amplitude: float, angular_frequency: floa
     resumable = _resumable(p)
 
     def run(s0, first_cycle, cycles):
-        times, states, modes = integrate(s0, p, rt, rz, first_cycle * period, dt, cycles * n, 1)
+        times, states, modes = integrate(s0, p, rt, rz, first_cycle * period, dt, cycles * n, 1, concepts_of(p))
         if not np.all(np.isfinite(states[-1])):
             raise SolverError(f"the sine at omega = {w:g} rad/s became non-finite by t = {times[-1]:.6g} s with "
                               f"dt = {dt:.3g} s; try a smaller step (solver=RK4(dt=...))")
@@ -282,7 +282,7 @@ def sine_steady_state(car: QuarterCar, amplitude: float, angular_frequency: floa
             times, states, modes = run(initial_state(None), 0, done + chunk)
             times, states, modes = times[done * n:], states[done * n:], modes[done * n:]
             start = done
-        out = outputs(times, states, modes, p, rt, rz)
+        out = outputs(times, states, modes, p, rt, rz, concepts_of(p))
         stop = None
         for j in range(chunk):
             sl = slice(j * n, (j + 1) * n + 1)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import prange
 
-from smoothride.kernel.compiler import HOT, LANE, batch_lanes, njit
+from smoothride.kernel.compiler import BLOCK, HOT, LANE, batch_lanes, njit
 from smoothride.kernel.events import has_event, initial_modes
 from smoothride.kernel.layout import (
     DAMPER_ORIFICE,
@@ -150,7 +150,7 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, 
             h = w[_W_H * LANES + l]
             w[_W_ZH * LANES + l] = road_height(t + 0.5 * h, w, _W_P * LANES + l, LANES, rt, rz)
             w[_W_ZE * LANES + l] = road_height(t + h, w, _W_P * LANES + l, LANES, rt, rz)
-    if concepts:  # the parallel inerter's jerk needs the road's rate
+    if concepts is not None:  # the parallel inerter's jerk needs the road's rate
         for l in range(LANES):
             t = w[_W_T * LANES + l]
             h = w[_W_H * LANES + l]
@@ -177,7 +177,7 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, 
         evaluate_at(
             0.0, w[_W_ZE * LANES + l], w[_W_FR * LANES + l], w, _W_OUT * LANES + l, w, _W_MODE * LANES + l,
             w, _W_P * LANES + l, LANES, w, _W_DS * LANES + l, w, _W_O * LANES + l, True, two_valves, extras,
-            concepts, w[_W_ZR * LANES + l] if concepts else 0.0,
+            concepts, w[_W_ZR * LANES + l] if concepts is not None else 0.0,
         )
         event = has_event(
             w, _W_O * LANES + l, w, _W_OUT * LANES + l, w, _W_MODE * LANES + l, w, _W_P * LANES + l, LANES, two_valves,
@@ -200,19 +200,19 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, 
 @njit(**HOT)
 def _plain_step(w, rt, rz, piecewise, road_kind):
     """:func:`_lane_step` of orifice and one-valve dampers (no down valve, no extras)."""
-    return _lane_step(w, rt, rz, False, piecewise, road_kind, False, False, False)
+    return _lane_step(w, rt, rz, False, piecewise, road_kind, False, False, None)
 
 
 @njit(**HOT)
 def _extras_step(w, rt, rz, frictional, piecewise, road_kind):
     """:func:`_lane_step` of orifice and one-valve dampers with blow-off, friction or lift-off."""
-    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, False, True, False)
+    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, False, True, None)
 
 
 @njit(**HOT)
 def _two_valves_step(w, rt, rz, frictional, piecewise, road_kind):
     """:func:`_lane_step` of valve dampers with a down valve."""
-    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, False)
+    return _lane_step(w, rt, rz, frictional, piecewise, road_kind, True, True, None)
 
 
 @njit(**HOT)
@@ -268,7 +268,7 @@ def _lane_put(w, l, s, k1, m, o):
         w[(_W_MODE + j) * LANES + l] = float(m[j])
 
 
-@njit(**LANE)
+@njit(**BLOCK)
 def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extras, concepts):
     """Integrate up to LANES cases side by side; their metrics go to ``met[cases]``.
 
@@ -300,9 +300,12 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
         kind = int(p[P_ROAD + R_KIND])
         piecewise = piecewise and kind == road_kind and (kind == ROAD_STEP or kind == ROAD_RAMP or kind == ROAD_BUMP)
         common = min(common, n_steps[c])
-        s[:] = s0[c]
-        m[:] = initial_modes(t0, s, p, rt, rz)
-        evaluate(t0, s, m, p, rt, rz, k1, o)
+        for i in range(n):  # element by element: a slice assignment compiles a shape-mismatch message
+            s[i] = s0[c, i]
+        m0 = initial_modes(t0, s, p, rt, rz, concepts)
+        for j in range(N_VALVES):
+            m[j] = m0[j]
+        evaluate(t0, s, m, p, rt, rz, k1, o, concepts)
         _lane_put(w, l, s, k1, m, o)
         metrics_init(w, _W_MET * LANES + l, LANES)
         _lane_sample(w, l, t0)
@@ -312,7 +315,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
             w[_W_T * LANES + l] = t0 + (step - 1) * w[_W_H * LANES + l]
         # each variant's lane step is a function of its own (not inlined here: the loops over
         # the lanes vectorise in a function of that size); the constants leave one call
-        if concepts:
+        if concepts is not None:
             n_events = _concept_step(w, rt, rz, frictional, piecewise, road_kind)
         elif two_valves:
             n_events = _two_valves_step(w, rt, rz, frictional, piecewise, road_kind)
@@ -325,9 +328,9 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
                 if w[_W_EV * LANES + l] != 0.0:
                     c = cases[min(l, n_real - 1)]
                     _lane_get(w, l, s, k1, m)
-                    _lane_stepped(w, l, s, two_valves or concepts, out, ds, o)
+                    _lane_stepped(w, l, s, two_valves or concepts is not None, out, ds, o)
                     event_step(w[_W_T * LANES + l], s, m, dt[c], params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds,
-                               True)
+                               True, concepts)
                     _lane_put(w, l, s, k1, m, o)
         _lane_metrics(w)
     for l in range(n_real):
@@ -339,7 +342,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
                 o[i] = w[(_W_O + i) * LANES + l]
             for step in range(common + 1, n_steps[c] + 1):
                 t = t0 + (step - 1) * h
-                event_step(t, s, m, h, params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
+                event_step(t, s, m, h, params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds, False, concepts)
                 _lane_put(w, l, s, k1, m, o)
                 _lane_sample(w, l, t + h)
         for i in range(N_METRICS):
@@ -349,19 +352,19 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
 @njit(cache=True, error_model="numpy")
 def _plain_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
     """:func:`_run_block` of orifice and one-valve dampers (no down valve, no extras)."""
-    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, False, False, False)
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, False, False, None)
 
 
 @njit(cache=True, error_model="numpy")
 def _extras_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
     """:func:`_run_block` of orifice and one-valve dampers with blow-off, friction or lift-off."""
-    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, False, True, False)
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, False, True, None)
 
 
 @njit(cache=True, error_model="numpy")
 def _two_valves_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
     """:func:`_run_block` of valve dampers with a down valve."""
-    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, True, True, False)
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, True, True, None)
 
 
 @njit(cache=True, error_model="numpy")

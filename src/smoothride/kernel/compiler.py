@@ -63,9 +63,16 @@ from numba.core import caching, config, ir
 #: 55 ns), which made one right-hand-side evaluation ~5x slower than its arithmetic.  These
 #: functions must therefore never allocate arrays.
 HOT = {"cache": True, "error_model": "numpy", "_nrt": False}
-#: the per-case functions the batch kernel calls inside its loops over lanes: inlined by numba
-#: itself, since LLVM would keep them as calls (too large) and a call stops vectorisation
-LANE = {**HOT, "inline": "always"}
+#: the per-case functions the batch kernel calls inside its loops over lanes (a call there would
+#: stop vectorisation): compiled by numba once per signature (constant arguments such as the
+#: variant's flags and row offsets are literal types of their own) and inlined by LLVM
+#: (``forceinline``: LLVM alone would keep them as calls, too large), whose constant folding then
+#: prunes what a variant does not use.  Inlined by numba itself instead (``inline="always"``), each
+#: was typed anew at every call: the batch kernel's first compile took 1.5-2x as long
+LANE = {**HOT, "forceinline": True}
+#: a function whose constant flags must prune the calls of other variants before numba compiles
+#: them (:func:`smoothride.kernel.batch._run_block`): inlined by numba itself, typed at each call
+BLOCK = {**HOT, "inline": "always"}
 
 _KERNEL_DIR = Path(__file__).resolve().parent
 _OFF = {"0", "false", "no", "off"}

@@ -165,13 +165,13 @@ def has_event(o, oi, s, si, mode, mi, p, pi, n, two_valves, concepts):
         released = _release_at(o, oi, s, si, mode_j, j, p, pi, n) > 0.0
         hit_j = crossed if mode_j == FREE else released
         hit = hit or (on > 0.0 and hit_j)
-    if concepts:
+    if concepts is not None:
         hit = hit or switch_pending(s, si, mode, mi, o[oi + O_ACC_WHEEL * n], p, pi, n)
     return hit
 
 
 @njit(**HOT)
-def release_margin(t, s, mode, j, p, rt, rz, ds, o):
+def release_margin(t, s, mode, j, p, rt, rz, ds, o, concepts=True):
     """How hard the net force pushes valve ``j`` away from the stop it rests on [m/s^2].
 
     Positive means the valve leaves the stop.
@@ -200,13 +200,16 @@ def release_margin(t, s, mode, j, p, rt, rz, ds, o):
         states].
     o : ndarray
         Scratch for the per-sample outputs [SI, entry by entry as smoothride.kernel.layout lists them].
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
 
     Returns
     -------
     margin : float
         The valve's acceleration away from the stop [m/s^2].
     """
-    evaluate(t, s, mode, p, rt, rz, ds, o)
+    evaluate(t, s, mode, p, rt, rz, ds, o, concepts)
     return _release_from(o, s, mode, j, p)
 
 
@@ -237,7 +240,7 @@ def land_on_stop(s, ir, r_max):
 
 
 @njit(**HOT)
-def apply_stop_event(t, s, mode, j, p, rt, rz, ds, o):
+def apply_stop_event(t, s, mode, j, p, rt, rz, ds, o, concepts=True):
     """Change valve ``j``'s mode at a located event (the rule both solvers use).
 
     A free valve reaching a stop lands on it with zero velocity and stays there unless the net
@@ -265,17 +268,20 @@ def apply_stop_event(t, s, mode, j, p, rt, rz, ds, o):
         states].
     o : ndarray
         Scratch for the per-sample outputs [SI, entry by entry as smoothride.kernel.layout lists them].
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
     """
     if mode[j] == FREE:
         mode[j] = land_on_stop(s, S_R1 + 2 * j, p[P_VALVE1 + j * N_VALVE_PARAMS + V_RMAX])
-        if release_margin(t, s, mode, j, p, rt, rz, ds, o) > 0.0:
+        if release_margin(t, s, mode, j, p, rt, rz, ds, o, concepts) > 0.0:
             mode[j] = FREE
     else:
         mode[j] = FREE
 
 
 @njit(cache=True, error_model="numpy")
-def initial_modes(t, s, p, rt, rz):
+def initial_modes(t, s, p, rt, rz, concepts=True):
     """Valve modes at the start: a closed valve stays on its stop unless pushed open.
 
     A semi-active damper's actuator starts at c_min (``s`` is set; what every law commands at
@@ -295,13 +301,16 @@ def initial_modes(t, s, p, rt, rz):
         Sample times of a sampled road [s] (not read for the other roads).
     rz : ndarray
         Road heights at ``rt`` [m].
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
 
     Returns
     -------
     mode : ndarray of int
         The modes, shape ``(N_VALVES,)``.
     """
-    if p[P_KIND] == DAMPER_SEMI_ACTIVE:
+    if concepts is not None and p[P_KIND] == DAMPER_SEMI_ACTIVE:
         mode = np.zeros(N_VALVES, dtype=np.int64)
         s[S_COEFF] = p[P_CMIN]
         mode[0], mode[1] = commanded(s[S_X], s[S_VX], s[S_Y], s[S_VY], s[S_COEFF], p, 0, 1)
@@ -319,7 +328,7 @@ def initial_modes(t, s, p, rt, rz):
             elif s[ir] >= p[base + V_RMAX] and s[ir + 1] >= 0.0:
                 mode[j] = AT_OPEN_STOP
                 s[ir], s[ir + 1] = p[base + V_RMAX], 0.0
-            if mode[j] != FREE and release_margin(t, s, mode, j, p, rt, rz, ds, o) > 0.0:
+            if mode[j] != FREE and release_margin(t, s, mode, j, p, rt, rz, ds, o, concepts) > 0.0:
                 mode[j] = FREE
     return mode
 

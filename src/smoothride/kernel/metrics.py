@@ -151,7 +151,7 @@ def metrics_update(met, mi, n, t, s, si, o, oi, p, pi):
 
 
 @njit(cache=True, error_model="numpy")
-def metrics_of(times, states, modes, p, rt, rz):
+def metrics_of(times, states, modes, p, rt, rz, concepts=True):
     """The metrics (``M_*``) of a recorded run, by the same update the batch kernel uses.
 
     Parameters
@@ -170,6 +170,9 @@ def metrics_of(times, states, modes, p, rt, rz):
         Sample times of a sampled road [s] (not read for the other roads).
     rz : ndarray
         Road heights at ``rt`` [m].
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
 
     Returns
     -------
@@ -181,6 +184,6 @@ def metrics_of(times, states, modes, p, rt, rz):
     ds = np.empty(states.shape[1])
     o = np.empty(N_OUTPUTS)
     for i in range(times.shape[0]):
-        evaluate(times[i], states[i], modes[i], p, rt, rz, ds, o)
+        evaluate(times[i], states[i], modes[i], p, rt, rz, ds, o, concepts)
         metrics_update(met, 0, 1, times[i], states[i], 0, o, 0, p, 0)
     return met

@@ -702,12 +702,13 @@ def evaluate_at(t, z, friction, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, 
     extras : bool
         Whether blow-off, Coulomb friction and wheel lift-off may exist (see
         :func:`~smoothride.kernel.model.evaluate_at`).
-    concepts : bool
-        Whether the damper may be a damper concept (linear, semi-active, inerter).
+    concepts : True or None
+        True if the damper may be a damper concept (linear, semi-active, inerter); None compiles
+        the concepts' code out (numba prunes a branch on an argument that is None before typing).
     zr : float
         Road velocity z' [m/s] (read only for the parallel inerter's jerk).
     """
-    if concepts and p[pi + P_KIND * n] != DAMPER_ORIFICE:
+    if concepts is not None and p[pi + P_KIND * n] != DAMPER_ORIFICE:
         concept_at(z, zr, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two_valves, extras)
         return
     x = s[si + S_X * n]
@@ -884,7 +885,7 @@ def concept_at(z, zr, s, si, mode, mi, p, pi, n, ds, di, o, oi, full, two_valves
 
 
 @njit(**LANE)
-def evaluate_case(t, s, mode, p, rt, rz, ds, o, full):
+def evaluate_case(t, s, mode, p, rt, rz, ds, o, full, concepts=True):
     """:func:`evaluate_at` for one packed case at time ``t``, its road and friction included;
     inlined, so that RK4's stages make no calls (a call passes each array as seven words).
 
@@ -913,13 +914,16 @@ def evaluate_case(t, s, mode, p, rt, rz, ds, o, full):
         them].
     full : bool
         Whether the per-sample outputs are written too.
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
     """
-    if p[P_KIND] != DAMPER_ORIFICE:  # a damper concept: called, so that its code is compiled once
+    if concepts is not None and p[P_KIND] != DAMPER_ORIFICE:  # a concept: called, so that its code is compiled once
         concept_case(t, s, mode, p, rt, rz, ds, o, full)
         return
     z = road_height(t, p, 0, 1, rt, rz)
     friction = friction_shape(s[S_VY] - s[S_VX], p, 0, 1)
-    evaluate_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, full, True, True, False, 0.0)
+    evaluate_at(t, z, friction, s, 0, mode, 0, p, 0, 1, ds, 0, o, 0, full, True, True, None, 0.0)
 
 
 @njit(**HOT)
@@ -960,7 +964,7 @@ def concept_case(t, s, mode, p, rt, rz, ds, o, full):
 
 
 @njit(**HOT)
-def evaluate(t, s, mode, p, rt, rz, ds, o):
+def evaluate(t, s, mode, p, rt, rz, ds, o, concepts=True):
     """Right-hand side ``ds = f(t, s)`` and the per-sample outputs ``o`` in one pass.
 
     ``mode`` holds one integer per valve (FREE or at a stop); a valve at a stop is frozen.
@@ -987,12 +991,15 @@ def evaluate(t, s, mode, p, rt, rz, ds, o):
         states].
     o : ndarray
         Written: the per-sample outputs [SI, entry by entry as smoothride.kernel.layout lists them].
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
     """
-    evaluate_case(t, s, mode, p, rt, rz, ds, o, True)
+    evaluate_case(t, s, mode, p, rt, rz, ds, o, True, concepts)
 
 
 @njit(cache=True, error_model="numpy")
-def outputs(times, states, modes, p, rt, rz):
+def outputs(times, states, modes, p, rt, rz, concepts=True):
     """Per-sample outputs (``layout.O_*`` columns) of recorded states.
 
     Parameters
@@ -1011,6 +1018,9 @@ def outputs(times, states, modes, p, rt, rz):
         Sample times of a sampled road [s] (not read for the other roads).
     rz : ndarray
         Road heights at ``rt`` [m].
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
 
     Returns
     -------
@@ -1022,6 +1032,25 @@ def outputs(times, states, modes, p, rt, rz):
     ds = np.empty(states.shape[1])
     o = np.empty(N_OUTPUTS)
     for i in range(n_rec):
-        evaluate(times[i], states[i], modes[i], p, rt, rz, ds, o)
-        res[i] = o
+        evaluate(times[i], states[i], modes[i], p, rt, rz, ds, o, concepts)
+        for j in range(N_OUTPUTS):  # not res[i] = o, whose shape check compiles an error message
+            res[i, j] = o[j]
     return res
+
+
+def concepts_of(p):
+    """The ``concepts`` argument of the single-run kernels for a packed case: True for a damper
+    concept, None (the concepts' code compiled out) for an orifice or inertial-valve damper.
+
+    Parameters
+    ----------
+    p : ndarray
+        Packed parameters of one case [SI, entry by entry as smoothride.kernel.layout lists them], shape
+        ``(N_PARAMS,)``.
+
+    Returns
+    -------
+    concepts : True or None
+        As the kernels take it.
+    """
+    return True if p[P_KIND] != DAMPER_ORIFICE else None

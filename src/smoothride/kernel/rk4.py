@@ -30,7 +30,7 @@ _SWITCH = N_VALVES
 
 
 @njit(**HOT)
-def rk4_step(t, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
+def rk4_step(t, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, concepts=True):
     """One classical Runge-Kutta step of size ``h`` with the valve modes held fixed.
 
     ``k1`` must hold the derivative at ``(t, s)``.  On return ``out`` is the new state, and
@@ -71,6 +71,9 @@ def rk4_step(t, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
         Written: the outputs at the step's end [SI, entry by entry as smoothride.kernel.layout lists them].
     ds : ndarray
         Written: the derivative at the step's end [SI per s].
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
     """
     n = s.shape[0]
     # the three stages tmp = s + a h k in one loop, so that the right-hand side is compiled into
@@ -81,14 +84,14 @@ def rk4_step(t, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds):
         ah = 1.0 * h if stage == 2 else 0.5 * h
         for i in range(n):
             tmp[i] = s[i] + ah * k_in[i]
-        evaluate_case(t + ah, tmp, mode, p, rt, rz, k_out, k_out, False)
+        evaluate_case(t + ah, tmp, mode, p, rt, rz, k_out, k_out, False, concepts)
     for i in range(n):
         out[i] = s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    evaluate_case(t + h, out, mode, p, rt, rz, ds, o, True)
+    evaluate_case(t + h, out, mode, p, rt, rz, ds, o, True, concepts)
 
 
 @njit(**HOT)
-def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, stepped=False):
+def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, stepped=False, concepts=True):
     """Advance ``s`` by ``dt`` with RK4, splitting the step at every valve stop event and
     every switch of a semi-active law.
 
@@ -135,6 +138,9 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, stepp
         Scratch for the derivative at a (sub-)step's end [SI per s].
     stepped : bool
         Whether ``out``, ``ds`` and ``o`` already hold the whole step.
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
 
     Returns
     -------
@@ -147,12 +153,12 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, stepp
     events = 0
     while remaining > 0.0:
         if not (stepped and events == 0):
-            rk4_step(tc, s, mode, remaining, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
+            rk4_step(tc, s, mode, remaining, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, concepts)
         theta, which = 2.0, -1
         branch, regime = 0, 0
         if events < MAX_EVENTS_PER_STEP:
             theta, which = first_event(s, k1, mode, remaining, p, out, o)
-            if switch_pending(out, 0, mode, 0, o[O_ACC_WHEEL], p, 0, 1):
+            if concepts is not None and switch_pending(out, 0, mode, 0, o[O_ACC_WHEEL], p, 0, 1):
                 th, branch, regime = first_switch(tc, s, k1, out, ds, mode, remaining, p, rt, rz)
                 if th < theta:
                     theta, which = th, _SWITCH
@@ -166,34 +172,44 @@ def event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, stepp
         # advance to the event, then change the mode of the valve concerned
         h = theta * remaining
         if h > 0.0:
-            rk4_step(tc, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
+            rk4_step(tc, s, mode, h, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, concepts)
             for i in range(n):
                 s[i] = out[i]
             tc += h
             remaining -= h
         if remaining < 1e-12 * dt:
             remaining = 0.0
-        if which == _SWITCH:  # the new branch and regime (a switch, or a slide's start or end)
+        if concepts is not None and which == _SWITCH:  # the new branch and regime (a switch, or a slide's start or end)
             if mode[0] == SA_SLIDE:
                 leave_surface(s, branch, p)
             mode[0], mode[1] = branch, regime
-            evaluate(tc, s, mode, p, rt, rz, k1, o)
+            evaluate(tc, s, mode, p, rt, rz, k1, o, concepts)
         else:
             landing = mode[which] == FREE
-            apply_stop_event(tc, s, mode, which, p, rt, rz, ds, o)
+            apply_stop_event(tc, s, mode, which, p, rt, rz, ds, o, concepts)
             if landing and mode[which] != FREE:  # held: apply_stop_event evaluated s in this mode
                 for i in range(n):
                     k1[i] = ds[i]
             else:
-                evaluate(tc, s, mode, p, rt, rz, k1, o)
+                evaluate(tc, s, mode, p, rt, rz, k1, o, concepts)
         events += 1
     if events > 0:
-        evaluate(t + dt, s, mode, p, rt, rz, k1, o)
+        evaluate(t + dt, s, mode, p, rt, rz, k1, o, concepts)
     return events
 
 
+@njit(**HOT)
+def _record(states, modes, k, s, mode):
+    """Copy ``s`` and ``mode`` to row ``k`` of ``states`` and ``modes``, element by element (a row
+    assignment would compile numba's shape-mismatch message, about 1.5 s of a first run)."""
+    for i in range(s.shape[0]):
+        states[k, i] = s[i]
+    for j in range(mode.shape[0]):
+        modes[k, j] = mode[j]
+
+
 @njit(cache=True, error_model="numpy")
-def integrate(s0, p, rt, rz, t0, dt, n_steps, record_every):
+def integrate(s0, p, rt, rz, t0, dt, n_steps, record_every, concepts=True):
     """Integrate one case with fixed-step RK4 and stop events.
 
     Returns ``(times, states, modes)`` recorded every ``record_every`` steps (the first and
@@ -218,6 +234,9 @@ def integrate(s0, p, rt, rz, t0, dt, n_steps, record_every):
         Number of steps.
     record_every : int
         Steps between recorded samples.
+    concepts : True or None, optional
+        None compiles the damper concepts' code out (numba prunes a branch on an argument that is
+        None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
 
     Returns
     -------
@@ -236,22 +255,20 @@ def integrate(s0, p, rt, rz, t0, dt, n_steps, record_every):
     states = np.empty((n_rec, n))
     modes = np.empty((n_rec, N_VALVES), dtype=np.int64)
     s = s0.copy()
-    mode = initial_modes(t0, s, p, rt, rz)
+    mode = initial_modes(t0, s, p, rt, rz, concepts)
     out = np.empty(n)
     k1, k2, k3, k4 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     tmp, ds = np.empty(n), np.empty(n)
     o = np.empty(N_OUTPUTS)
-    evaluate(t0, s, mode, p, rt, rz, k1, o)
+    evaluate(t0, s, mode, p, rt, rz, k1, o, concepts)
     times[0] = t0
-    states[0] = s
-    modes[0] = mode
+    _record(states, modes, 0, s, mode)
     k = 1
     for step in range(1, n_steps + 1):
         t = t0 + (step - 1) * dt
-        event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds)
+        event_step(t, s, mode, dt, p, rt, rz, out, k1, k2, k3, k4, tmp, o, ds, False, concepts)
         if step % record_every == 0 or step == n_steps:
             times[k] = t + dt  # the step's own end time, to the bit (see event_step)
-            states[k] = s
-            modes[k] = mode
+            _record(states, modes, k, s, mode)
             k += 1
     return times, states, modes

@@ -185,11 +185,12 @@ def run(car, road, duration: float, dt: float, record_every: int = 1,
     SolverError
         When the solution becomes non-finite.
     """
+    from smoothride.kernel.model import concepts_of
     from smoothride.kernel.rk4 import integrate
 
     p, rt, rz = pack(car, road)
     times, states, valve_modes = integrate(initial_state(initial), p, rt, rz, 0.0, dt, step_count(duration, dt),
-                                           record_every)
+                                           record_every, concepts_of(p))
     _check_finite(states, times, car)
     return times, states, valve_modes, p, rt, rz
 

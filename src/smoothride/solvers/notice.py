@@ -11,8 +11,8 @@ import time
 
 #: about how long each top-level kernel takes to compile on a 2-core machine [s] (measured, see
 #: docs/performance.md); others are announced without an estimate
-COMPILE_SECONDS = {"integrate": 15, "_plain_batch": 30, "_extras_batch": 30, "_two_valves_batch": 30,
-                   "_concept_batch": 30, "quartic_moduli": 3, "evaluate": 10}
+COMPILE_SECONDS = {"integrate": 8, "_plain_batch": 20, "_extras_batch": 20, "_two_valves_batch": 20,
+                   "_concept_batch": 20, "quartic_moduli": 1, "evaluate": 10}
 #: the words for a kernel whose function name says little
 NAMES = {"_plain_batch": "the batch kernel (orifice and one-valve dampers)",
          "_extras_batch": "the batch kernel (blow-off, friction or lift-off)",

@@ -134,7 +134,7 @@ def _lane_step(w, rt, rz, frictional, piecewise, road_kind, two_valves, extras, 
     its start state and is flagged in row ``_W_EV`` to be redone by
     :func:`~smoothride.kernel.rk4.event_step`.  Returns the flag count.  ``two_valves`` and
     ``extras`` are as in :func:`~smoothride.kernel.model.evaluate_at` and must hold for every lane
-    (``concepts`` too: with it each lane's damper kind is read);
+    (``concepts`` too, True or None: with True each lane's damper kind is read);
     ``frictional`` says whether any lane has friction (only with ``extras``).
     """
     # the road kind as a constant in each call, so that each loop computes only its own road
@@ -276,8 +276,8 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
     it: the lanes advance together with their own steps, a step with a valve event is redone
     for its lane by :func:`~smoothride.kernel.rk4.event_step`, and the steps a lane has beyond
     the block's shortest run are done lane by lane at the end.  ``two_valves``, ``extras`` and
-    ``concepts`` are the block's variant (:data:`VARIANTS`), constants at each call (the
-    ``_*_block`` functions), so that numba compiles each variant with its own parts only.
+    ``concepts`` (True or None) are the block's variant (:data:`VARIANTS`), constants at each call
+    (the ``_*_block`` functions), so that numba compiles each variant with its own parts only.
     """
     n_real = cases.shape[0]
     w = np.zeros(_W_ROWS * LANES)

@@ -23,19 +23,15 @@ docs/performance.md), chosen from the features numba compiles for; ``SMOOTHRIDE_
 overrides it (the lane count is part of the cache stamp, so a kernel compiled for another
 count is never loaded).
 
-IR copies.  numba inlines an ``inline="always"`` function (the lane and stage functions of the
-batch kernel, the model's right-hand side in RK4's stages) by deep-copying the callee's IR one
-block at a time, and every block's copy deep-copies the function's whole variable scope again,
-one variable at a time through :func:`copy.deepcopy`: the cost grows as blocks x variables, and
-it was most of the kernels' compile time (numba issues #8989 and #9204; cProfile of the batch
-kernel's first compile: about 3/4 of it in ``copy.deepcopy``).  :func:`fast_scope_copies` gives
-numba's ``ir.Scope`` a ``__deepcopy__`` that makes the very copy the generic one makes (new
-scope, new variables of the same names, versions and locations, registered in the copy's memo)
-without the recursion: the batch kernel's first compile went from 132 s to 33 s, the single
-run's from 16 s to 14 s (2 shared cores), and no compiled code changes (the IR is the same).
-It is applied by :func:`configure` only when numba's ``Scope`` has the attributes it copies and
-no ``__deepcopy__`` of its own (a numba that fixes this keeps its own), and
-``SMOOTHRIDE_FAST_IR_COPY=0`` turns it off.
+Inlining.  The functions the batch kernel calls inside its loops over lanes (:data:`LANE`) are
+compiled by numba once per signature and inlined by LLVM (``forceinline``); numba's own inlining
+(``inline="always"``) typed the callee anew at every call and deep-copied its IR block by block
+(numba issues #8989 and #9204), which made compiling 1.5-2x slower.  Only
+:func:`smoothride.kernel.batch._run_block` is inlined by numba (:data:`BLOCK`), so that its
+constant flags prune the other variants' calls before they are compiled.  numba prunes a branch
+on an argument's truth only after inlining; a branch on ``arg is None`` it prunes in any
+compiled function, which is why the kernels' ``concepts`` is True or None (None compiles the
+damper concepts' code out of the orifice and valve runs).
 
 Cache.  numba's on-disk cache checks each function's own source file, not what it imports: the
 indices of :mod:`smoothride.kernel.layout`, or the model's functions that the integrators and
@@ -48,15 +44,13 @@ compiled again.
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import os
-from collections import defaultdict
 from pathlib import Path
 
 import llvmlite.binding as llvm
 import numba
-from numba.core import caching, config, ir
+from numba.core import caching, config
 
 #: options of the hot, non-allocating functions.  ``_nrt=False`` drops numba's reference
 #: counting of array arguments: with it, every call passing arrays cost ~8 NRT calls (about
@@ -96,54 +90,6 @@ def prefer_512_bit_vectors() -> None:
         return
     if features.get("avx512f", False):
         config.CPU_FEATURES = features.flatten() + ",-prefer-256-bit"  # type: ignore[attr-defined]
-
-
-#: the attributes of numba's ``ir.Scope`` that :func:`_scope_deepcopy` copies
-_SCOPE_ATTRIBUTES = {"parent", "localvars", "loc", "redefined", "var_redefinitions"}
-
-
-def _scope_deepcopy(scope, memo):
-    """``copy.deepcopy(scope, memo)`` of a numba ``ir.Scope``: the same copy as the generic one
-    (the parent copied, the variables made anew in the new scope with their names and locations,
-    each registered in ``memo`` as its ``Var.__deepcopy__`` would), without its recursion; the
-    location, immutable, is shared, as ``Var.__deepcopy__`` shares it."""
-    new = ir.Scope.__new__(ir.Scope)
-    memo[id(scope)] = new
-    new.parent = copy.deepcopy(scope.parent, memo)
-    new.loc = scope.loc
-    new.redefined = defaultdict(int, scope.redefined)
-    new.var_redefinitions = defaultdict(set, {name: set(names) for name, names in scope.var_redefinitions.items()})
-    variables = {}
-    for name, var in scope.localvars._con.items():
-        copied = memo.get(id(var))
-        if copied is None:
-            copied = ir.Var(new, var.name, var.loc)
-            memo[id(var)] = copied
-        variables[name] = copied
-    new.localvars = ir.VarMap()
-    new.localvars._con = variables
-    return new
-
-
-def fast_scope_copies() -> bool:
-    """Give numba's ``ir.Scope`` :func:`_scope_deepcopy` as its ``__deepcopy__`` (see the module
-    docstring), unless it has one of its own, its attributes are not those copied, or
-    ``SMOOTHRIDE_FAST_IR_COPY`` is off.
-
-    Returns
-    -------
-    applied : bool
-        Whether ``ir.Scope`` now copies through :func:`_scope_deepcopy`.
-    """
-    if getattr(ir.Scope, "__deepcopy__", None) is _scope_deepcopy:
-        return True
-    if os.environ.get("SMOOTHRIDE_FAST_IR_COPY", "1").strip().lower() in _OFF or "__deepcopy__" in vars(ir.Scope):
-        return False
-    probe = ir.Scope(None, ir.Loc("probe", 1))
-    if set(vars(probe)) != _SCOPE_ATTRIBUTES or set(vars(probe.localvars)) != {"_con"}:
-        return False
-    ir.Scope.__deepcopy__ = _scope_deepcopy  # type: ignore[attr-defined]
-    return True
 
 
 #: the batch kernel's lanes on each instruction set (bench/bench_lanes.py, docs/performance.md:
@@ -280,12 +226,11 @@ class KernelSourcesLocator(caching._CacheLocator):
 
 
 def configure() -> None:
-    """Configure numba for the kernels, once per process: the vector width, the scope copies,
-    then the cache stamp (:class:`KernelSourcesLocator` ahead of numba's own locators)."""
+    """Configure numba for the kernels, once per process: the vector width, then the cache stamp
+    (:class:`KernelSourcesLocator` ahead of numba's own locators)."""
     if KernelSourcesLocator in _LOCATORS._locator_classes:
         return
     prefer_512_bit_vectors()
-    fast_scope_copies()
     _LOCATORS._locator_classes.insert(0, KernelSourcesLocator)
 
 

@@ -147,8 +147,8 @@ def has_event(o, oi, s, si, mode, mi, p, pi, n, two_valves, concepts):
         batch kernel).
     two_valves : bool
         Whether the second (down) valve may exist (see :func:`~smoothride.kernel.model.evaluate_at`).
-    concepts : bool
-        Whether semi-active switches are tested too.
+    concepts : True or None
+        True if semi-active switches are tested too; None compiles that test out.
 
     Returns
     -------

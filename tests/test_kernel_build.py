@@ -161,3 +161,46 @@ def test_equation_map_names_functions_that_exist():
         module, _, attr = name.partition(".") if role == "func" else (name, "", "")
         target = importlib.import_module(f"smoothride.kernel.{module}")
         assert not attr or callable(getattr(target, attr)), name
+
+
+_PRUNED = """
+import json, sys
+import numpy as np
+from numba.core import event
+from smoothride.presets import thesis_car
+from smoothride.solvers.packing import pack
+import smoothride as sr
+
+compiled = []
+class _Seen(event.Listener):
+    def on_start(self, ev):
+        f = getattr(ev.data.get("dispatcher"), "py_func", None)
+        if f is not None:
+            compiled.append(f.__module__)
+    def on_end(self, ev):
+        pass
+event.register("numba:compile", _Seen())
+from smoothride.kernel.layout import N_OUTPUTS, N_STATES, N_VALVES
+from smoothride.kernel.model import concepts_of, evaluate
+p, rt, rz = pack(thesis_car(1), sr.Step(0.0254))
+s, ds, o = np.zeros(N_STATES), np.empty(N_STATES), np.empty(N_OUTPUTS)
+mode = np.zeros(N_VALVES, dtype=np.int64)
+evaluate(0.0, s, mode, p, rt, rz, ds, o, concepts_of(p))
+valves_only = list(compiled)
+evaluate(0.0, s, mode, p, rt, rz, ds, o, True)
+json.dump({"concepts": concepts_of(p), "valves_only": valves_only, "all": compiled}, sys.stdout)
+"""
+
+
+def test_a_valve_run_compiles_none_of_the_concepts_code(tmp_path):
+    """The kernels' ``concepts=None`` (what the solvers pass for an orifice or valve damper) makes numba
+    prune the concepts' branches before typing: evaluating a valve damper compiles no function of
+    kernel/concepts.py, while ``concepts=True`` compiles them (fresh cache, so both compile)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "SMOOTHRIDE_QUIET": "1"}
+    proc = subprocess.run([sys.executable, "-c", _PRUNED], capture_output=True, text=True, env=env, timeout=600,
+                          check=True)
+    seen = json.loads(proc.stdout)
+    assert seen["concepts"] is None
+    assert "smoothride.kernel.model" in seen["valves_only"]
+    assert "smoothride.kernel.concepts" not in seen["valves_only"]
+    assert "smoothride.kernel.concepts" in seen["all"]

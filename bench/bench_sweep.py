@@ -1,14 +1,16 @@
 """Benchmark: the sweep engine's per-case cost beside the batch kernel's on the same cases, from
 10^3 to N cases in-process, its peak memory, and a 2-worker local Dask cluster (same code path).
 
-    python bench/bench_sweep.py [--max 100000] [--rounds 3] [--memory 1000000] [--dask-cases 100000]
+    python bench/bench_sweep.py [--max 100000] [--rounds 3] [--memory 1000000] [--sample sobol]
+                                 [--dask-cases 100000]
 
 Per size, in interleaved rounds: the whole sweep (``engine.run``: sampling, the columnar batch
 entry point, Parquet output, manifest) and the kernel alone on the same cases
 (``integrate_batch`` on the packed arrays, chunk by chunk as the sweep runs them); the best
 round of each, and the ratio sweep / kernel of the best rounds and of every round.
 Beside them, the path sweeps took before (a car per case, ``simulate_batch`` per chunk).
-``--memory N`` runs sweeps of 10^4 .. N cases each in a fresh process and prints its peak RSS.
+``--memory N`` runs sweeps of 10^4 .. N cases each in a fresh process and prints its peak RSS
+(``--sample``: Latin hypercube, whose whole draw is kept, or Sobol, drawn a chunk at a time).
 """
 
 from __future__ import annotations
@@ -32,11 +34,11 @@ from smoothride.studies.spec import parse_study
 CHUNK = 5000
 
 
-def study(n: int, chunk: int = CHUNK):
+def study(n: int, chunk: int = CHUNK, method: str = "lhs"):
     return parse_study({
         "study": {"name": f"bench {n}", "duration": "1.0 s", "chunk_size": chunk, "seed": 1},
         "base": {"preset": 1},
-        "sample": {"method": "lhs", "n": n,
+        "sample": {"method": method, "n": n,
                    "vehicle.sprung_mass": {"range": ["2.7 lbf*s^2/in", "3.3 lbf*s^2/in"]},
                    "vehicle.tire_rate": {"range": ["1080 lbf/in", "1320 lbf/in"]},
                    "valve.natural_frequency": {"range": ["40 rad/s", "90 rad/s"]}},
@@ -109,10 +111,11 @@ def cpu_model() -> str:
     return platform.processor() or "unknown CPU"
 
 
-def peak_memory(n: int) -> float:
-    """Peak RSS [MB] of a fresh process that runs a sweep of ``n`` cases."""
+def peak_memory(n: int, method: str) -> float:
+    """Peak RSS [MB] of a fresh process that runs a sweep of ``n`` cases sampled by ``method``."""
     code = ("import resource, sys; sys.path.insert(0, 'bench'); import bench_sweep as b; "
-            f"b.timed(b.study({n})); print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)")
+            f"b.timed(b.study({n}, method={method!r})); "
+            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return float(out.stdout.split()[-1])
 
@@ -122,6 +125,7 @@ def main() -> None:
     ap.add_argument("--max", type=int, default=100_000, help="largest in-process sweep")
     ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds per size")
     ap.add_argument("--memory", type=int, default=0, help="peak RSS of sweeps up to this many cases (0: skip)")
+    ap.add_argument("--sample", choices=("lhs", "sobol"), default="lhs", help="sampling of the --memory sweeps")
     ap.add_argument("--dask-cases", type=int, default=0, help="cases of the Dask comparison (0: skip)")
     args = ap.parse_args()
     print(f"CPU: {cpu_model()}, {os.cpu_count()} cores; chunks of {CHUNK}, 1.0 s step responses of shock #1")
@@ -145,10 +149,10 @@ def main() -> None:
               f"{', '.join(f'{r:.2f}' for r in rounds)})   {min(old_t) / min(kernel_t):6.3f}")
         n *= 10
     if args.memory:
-        print("cases      peak RSS [MB] (a fresh process each)")
+        print(f"cases      peak RSS [MB] (a fresh process each, {args.sample} samples)")
         n = 10_000
         while n <= args.memory:
-            print(f"{n:>8d}   {peak_memory(n):10.0f}")
+            print(f"{n:>8d}   {peak_memory(n, args.sample):10.0f}")
             n *= 10
     if args.dask_cases:
         s = study(args.dask_cases)

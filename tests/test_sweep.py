@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -179,6 +180,48 @@ def test_samples_crossed_with_a_grid(tmp_path):
     raw["vary"]["vehicle.sprung_mass"] = {"values": ["500 kg"]}
     with pytest.raises(sr.ConfigError, match="both sampled and on the grid"):
         parse_study(raw)
+
+
+@pytest.mark.parametrize("method", ["sobol", "lhs"])
+def test_each_chunk_holds_the_rows_of_the_whole_draw(method):
+    """A chunk's rows, made alone, are those of scipy's draw of all samples (scaled to the ranges),
+    crossed with the grid, the grid innermost: to the bit, across chunks that split a sample's grid."""
+    from scipy.stats import qmc
+
+    raw = {"study": {"chunk_size": 7, "seed": 5}, "base": {"preset": 1},
+           "sample": {"method": method, "n": 50, "vehicle.sprung_mass": {"range": ["400 kg", "600 kg"]},
+                      "valve.natural_frequency": {"range": ["40 rad/s", "90 rad/s"]}},
+           "vary": {"vehicle.tire_rate": {"values": ["100 kN/m", "200 kN/m", "300 kN/m"]}},
+           "metrics": {"keep": ["max_jerk"]}}
+    study = parse_study(raw)
+    engine = (qmc.Sobol if method == "sobol" else qmc.LatinHypercube)(2, seed=5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # Sobol's balance warning for 50 samples
+        draw = qmc.scale(engine.random(50), [400.0, 40.0], [600.0, 90.0])
+    expected = np.column_stack([np.repeat(draw, 3, axis=0), np.tile([1e5, 2e5, 3e5], 50)])
+    chunks = [study.chunk(i) for i in range(study.n_chunks)]
+    np.testing.assert_array_equal(np.concatenate([c for c, _ in chunks]), np.arange(150))
+    np.testing.assert_array_equal(np.vstack([rows for _, rows in chunks]), expected)
+
+
+def test_a_sobol_study_of_ten_million_cases_takes_no_memory_for_its_table():
+    """Sobol rows are drawn a chunk at a time: parsing 10^7 cases and making a chunk allocate
+    kilobytes, not the 160 MB of the whole table (a Latin hypercube keeps its draw)."""
+    import tracemalloc
+
+    raw = {"study": {"chunk_size": 5000, "seed": 1}, "base": {"preset": 1},
+           "sample": {"method": "sobol", "n": 10_000_000, "vehicle.sprung_mass": {"range": ["400 kg", "600 kg"]},
+                      "valve.natural_frequency": {"range": ["40 rad/s", "90 rad/s"]}},
+           "metrics": {"keep": ["max_jerk"]}}
+    tracemalloc.start()
+    try:
+        study = parse_study(raw)
+        cases, rows = study.chunk(study.n_chunks - 1)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert study.n_cases == 10_000_000 and rows.shape == (5000, 2) and cases[-1] == 9_999_999
+    assert peak < 5e6, peak
 
 
 def test_shipped_thesis_study_is_a_plain_study():

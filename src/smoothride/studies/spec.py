@@ -64,6 +64,7 @@ from pydantic import ConfigDict, Field, StrictInt, StrictStr, create_model, mode
 from smoothride.errors import ConfigError, ParameterError
 from smoothride.response import Summary
 from smoothride.schemas import Quantity, Table, refuse, tagged, to_si, validate
+from smoothride.studies.sampling import CaseTable
 
 #: parameters a study may vary: path -> SI unit
 PARAMETERS = {
@@ -329,9 +330,10 @@ class Study:
         The study's tables as read from TOML.
     names : tuple of str
         The varied parameters (keys of :data:`PARAMETERS`): the sampled ones, then the grid's.
-    values : ndarray
-        The case table, shape (n_cases, n_parameters), column j in the SI unit of ``names[j]``
-        [kg, N/m, m^2, N s/m, N s^2/m^2, rad/s or -].
+    table : CaseTable
+        The case table, made a chunk at a time (:mod:`smoothride.studies.sampling`): rows of
+        ``n_parameters`` values, column j in the SI unit of ``names[j]`` [kg, N/m, m^2, N s/m,
+        N s^2/m^2, rad/s or -].
     metrics : tuple of str
         What each case keeps: Summary fields and ``comfort.*`` metrics.
     chunk_size : int
@@ -346,7 +348,7 @@ class Study:
 
     raw: dict
     names: tuple[str, ...]
-    values: np.ndarray  # (n_cases, n_parameters), SI
+    table: CaseTable
     metrics: tuple[str, ...]
     chunk_size: int
     duration: float
@@ -366,8 +368,14 @@ class Study:
 
     @property
     def n_cases(self) -> int:
-        """The number of cases: rows of :attr:`values`."""
-        return self.values.shape[0]
+        """The number of cases: rows of the case table."""
+        return self.table.n_cases
+
+    @property
+    def values(self) -> np.ndarray:
+        """The whole case table, shape (n_cases, n_parameters) [SI unit of each of :attr:`names`]
+        (made on each call; runs take it a chunk at a time, :meth:`chunk`)."""
+        return self.table.rows(0, self.n_cases)
 
     @property
     def n_chunks(self) -> int:
@@ -387,11 +395,11 @@ class Study:
         cases : ndarray of int
             The case numbers of the chunk.
         rows : ndarray
-            Their rows of :attr:`values`, shape (n, n_parameters) [SI unit of each of :attr:`names`].
+            Their rows of the case table, shape (n, n_parameters) [SI unit of each of :attr:`names`].
         """
         lo = index * self.chunk_size
         hi = min(lo + self.chunk_size, self.n_cases)
-        return np.arange(lo, hi), self.values[lo:hi]
+        return np.arange(lo, hi), self.table.rows(lo, hi)
 
     @property
     def resolved(self) -> dict:
@@ -538,20 +546,18 @@ def parse_study(raw: dict, root: str | Path | None = None) -> Study:
         axes = [_points(getattr(spec.vary, _identifier(p))) for p in grid_names]
         grid = np.array(list(itertools.product(*axes)), dtype=float)
     sample_names: tuple[str, ...] = ()
-    samples = np.zeros((1, 0))
+    table = CaseTable.make(grid)
     if sample:
         assert spec.sample is not None  # the [sample] table, validated
         sample_names = tuple(p for p in sample if p in PARAMETERS)
-        samples = _samples(spec.sample, sample_names, study.seed)
+        table = _sampled(spec.sample, sample_names, study.seed, grid)
     both = sorted(set(grid_names) & set(sample_names))
     if both:
         raise ConfigError(f"{both[0]!r} is both sampled and on the grid; give it in one table")
-    # every sample crossed with every grid point, the grid innermost: case = i_sample * n_grid + j_grid
-    values = np.hstack([np.repeat(samples, grid.shape[0], axis=0), np.tile(grid, (samples.shape[0], 1))])
     names = sample_names + grid_names
     if optimisation is not None and optimisation.parameter in names:
         raise ConfigError(f"optimize.parameter {optimisation.parameter!r} is also varied; optimise it or vary it")
-    return Study(raw=raw, names=names, values=values, metrics=tuple(spec.metrics.keep),
+    return Study(raw=raw, names=names, table=table, metrics=tuple(spec.metrics.keep),
                  chunk_size=study.chunk_size, duration=study.duration, optimisation=optimisation,
                  inputs=inputs)
 
@@ -568,20 +574,12 @@ def _optimisation(table: OptimizeTable | None) -> Optimisation | None:
     return Optimisation(path, lo, hi, table.objective, table.points)
 
 
-def _samples(table: SampleTable, names: tuple[str, ...], seed: int) -> np.ndarray:
-    """Quasi-random rows of the [sample] table (Sobol or Latin hypercube over the ranges)."""
-    import warnings
-
-    from scipy.stats import qmc
-
+def _sampled(table: SampleTable, names: tuple[str, ...], seed: int, grid: np.ndarray) -> CaseTable:
+    """The case table of the [sample] table (Sobol or Latin hypercube over the ranges) crossed with ``grid``."""
     if not names:
         raise ConfigError("sample: give at least one parameter, with range = [low, high]")
-    engine = (qmc.Sobol if table.method == "sobol" else qmc.LatinHypercube)(len(names), seed=seed)
     bounds = np.array([getattr(table, _identifier(p)).range for p in names])
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # Sobol's balance warning for n not a power of 2
-        unit = engine.random(table.n)
-    return qmc.scale(unit, bounds[:, 0], bounds[:, 1])
+    return CaseTable.make(grid, table.method, table.n, bounds, seed)
 
 
 def load_study(path: str | Path) -> Study:

@@ -1,0 +1,125 @@
+"""A study's case table, made a chunk at a time: every sample of its [sample] table crossed with
+every point of its [vary] grid (the grid innermost: case = i_sample * n_grid + j_grid).
+
+Implements no thesis equation.  A Sobol study's rows are drawn for each chunk alone
+(:meth:`scipy.stats.qmc.Sobol.fast_forward` to the chunk's first sample), so its memory does not
+grow with the number of cases; a Latin hypercube needs its whole draw (each dimension is one
+permutation of all samples' strata), which is kept in the unit cube, 8 bytes per sampled
+parameter and sample.  Either way a chunk's rows are those of the whole table, to the bit.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.stats import qmc
+
+
+def _engine(method: str, dimension: int, seed: int):
+    """scipy's quasi-random engine of ``method`` ("sobol" or "lhs"), scrambled, seeded."""
+    return (qmc.Sobol if method == "sobol" else qmc.LatinHypercube)(dimension, seed=seed)
+
+
+def _draw(engine, n: int) -> np.ndarray:
+    """``engine.random(n)`` without Sobol's balance warning for an ``n`` not a power of 2."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        return engine.random(n)
+
+
+@dataclass(frozen=True)
+class CaseTable:
+    """The cases of a study: ``n_samples`` quasi-random samples crossed with ``grid``.
+
+    Parameters
+    ----------
+    grid : ndarray
+        The [vary] grid's points, shape (n_grid, n_grid_parameters), SI; one point of no
+        parameter, shape (1, 0), without a [vary] table.
+    n_samples : int
+        Samples of the [sample] table; 1 without one.
+    method : str or None
+        "sobol" or "lhs"; None without a [sample] table.
+    bounds : ndarray or None
+        Each sampled parameter's [low, high], shape (n_sampled, 2), SI.
+    seed : int
+        The engine's seed.
+    unit : ndarray or None
+        A Latin hypercube's whole draw in the unit cube, shape (n_samples, n_sampled).
+    """
+
+    grid: np.ndarray
+    n_samples: int = 1
+    method: str | None = None
+    bounds: np.ndarray | None = None
+    seed: int = 0
+    unit: np.ndarray | None = None
+
+    @classmethod
+    def make(cls, grid: np.ndarray, method: str | None = None, n_samples: int = 1, bounds: np.ndarray | None = None,
+             seed: int = 0) -> CaseTable:
+        """The table of ``n_samples`` samples by ``method`` within ``bounds``, crossed with ``grid``.
+
+        Parameters
+        ----------
+        grid : ndarray
+            The grid's points, shape (n_grid, n_grid_parameters) [SI].
+        method : str or None
+            "sobol", "lhs" or None (no samples).
+        n_samples : int
+            Samples (1 without a method).
+        bounds : ndarray or None
+            [low, high] of each sampled parameter, shape (n_sampled, 2) [SI].
+        seed : int
+            The engine's seed.
+
+        Returns
+        -------
+        CaseTable
+            The table (a Latin hypercube drawn whole here, a Sobol sequence a chunk at a time).
+        """
+        unit = None
+        if method == "lhs":
+            assert bounds is not None
+            unit = _draw(_engine(method, bounds.shape[0], seed), n_samples)
+        return cls(grid=grid, n_samples=n_samples if method else 1, method=method, bounds=bounds, seed=seed,
+                   unit=unit)
+
+    @property
+    def n_cases(self) -> int:
+        """The number of cases: samples x grid points."""
+        return self.n_samples * self.grid.shape[0]
+
+    def _samples(self, lo: int, hi: int) -> np.ndarray:
+        """Samples ``lo`` to ``hi`` (excluded), scaled to the bounds [SI]."""
+        if self.method is None or self.bounds is None:
+            return np.zeros((hi - lo, 0))
+        if self.unit is not None:
+            unit = self.unit[lo:hi]
+        else:
+            engine = _engine(self.method, self.bounds.shape[0], self.seed)
+            if lo > 0:  # scipy's fast_forward(0) fails
+                engine.fast_forward(lo)
+            unit = _draw(engine, hi - lo)
+        return qmc.scale(unit, self.bounds[:, 0], self.bounds[:, 1])
+
+    def rows(self, lo: int, hi: int) -> np.ndarray:
+        """Cases ``lo`` to ``hi`` (excluded): the sampled parameters, then the grid's.
+
+        Parameters
+        ----------
+        lo, hi : int
+            The first case and the one after the last, 0 <= lo <= hi <= :attr:`n_cases`.
+
+        Returns
+        -------
+        rows : ndarray
+            Shape (hi - lo, n_sampled + n_grid_parameters) [SI unit of each parameter].
+        """
+        g = self.grid.shape[0]
+        first, last = lo // g, -(-hi // g)
+        samples = self._samples(first, last)
+        block = np.hstack([np.repeat(samples, g, axis=0), np.tile(self.grid, (last - first, 1))])
+        return block[lo - first * g : hi - first * g]

@@ -14,11 +14,12 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.stats import qmc
 
 
 def _engine(method: str, dimension: int, seed: int):
     """scipy's quasi-random engine of ``method`` ("sobol" or "lhs"), scrambled, seeded."""
+    from scipy.stats import qmc  # scipy.stats takes a while to import: only when a study samples
+
     return (qmc.Sobol if method == "sobol" else qmc.LatinHypercube)(dimension, seed=seed)
 
 
@@ -103,6 +104,8 @@ class CaseTable:
             if lo > 0:  # scipy's fast_forward(0) fails
                 engine.fast_forward(lo)
             unit = _draw(engine, hi - lo)
+        from scipy.stats import qmc
+
         return qmc.scale(unit, self.bounds[:, 0], self.bounds[:, 1])
 
     def rows(self, lo: int, hi: int) -> np.ndarray:

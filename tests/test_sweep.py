@@ -224,6 +224,24 @@ def test_a_sobol_study_of_ten_million_cases_takes_no_memory_for_its_table():
     assert peak < 5e6, peak
 
 
+def test_a_sobol_study_is_sized_by_what_it_holds_and_limited_to_scipys_points():
+    """Sobol rows are not held, so 10^9 samples pass the memory check (a Latin hypercube of as many
+    is refused before it is drawn); more points than scipy's Sobol sequence has are refused by name."""
+    from smoothride.errors import ResourceLimitError
+
+    def raw(method: str, n: int) -> dict:
+        return {"study": {"chunk_size": 1000}, "base": {"preset": 1},
+                "sample": {"method": method, "n": n, "vehicle.sprung_mass": {"range": ["400 kg", "600 kg"]},
+                           "valve.natural_frequency": {"range": ["40 rad/s", "90 rad/s"]}},
+                "metrics": {"keep": ["max_jerk"]}}
+
+    assert parse_study(raw("sobol", 10**9)).n_cases == 10**9
+    with pytest.raises(ResourceLimitError, match=r"1e\+10 cases x 2 parameters"):
+        parse_study(raw("lhs", 10**10))
+    with pytest.raises(sr.ConfigError, match=r"sample\.n = 1073741825: a Sobol sequence has at most 2\*\*30"):
+        parse_study(raw("sobol", 2**30 + 1))
+
+
 def test_shipped_thesis_study_is_a_plain_study():
     import tomllib
     from importlib.resources import files

@@ -66,6 +66,9 @@ from smoothride.response import Summary
 from smoothride.schemas import Quantity, Table, refuse, tagged, to_si, validate
 from smoothride.studies.sampling import CaseTable
 
+#: the most points scipy's Sobol sequence makes (its 30-bit direction numbers)
+SOBOL_MAX_POINTS = 2**30
+
 #: parameters a study may vary: path -> SI unit
 PARAMETERS = {
     "vehicle.sprung_mass": "kg",
@@ -490,14 +493,21 @@ def check_study_size(spec, grid_names: tuple[str, ...], sample_names: tuple[str,
     """
     from smoothride.resources import FLOAT_BYTES, check_memory
 
-    n_cases = 1
+    n_grid = 1
     for p in grid_names:
-        n_cases *= _axis_length(getattr(spec.vary, _identifier(p)))
-    if sample_names:
-        n_cases *= spec.sample.n
-    n_params = len(grid_names) + len(sample_names)
-    check_memory(3.0 * n_cases * max(n_params, 1) * FLOAT_BYTES,
-                 f"the study's case table ({float(n_cases):.3g} cases x {n_params} parameters)",
+        n_grid *= _axis_length(getattr(spec.vary, _identifier(p)))
+    n_samples = spec.sample.n if sample_names else 1
+    if sample_names and spec.sample.method == "sobol" and n_samples > SOBOL_MAX_POINTS:
+        raise ConfigError(f"sample.n = {n_samples}: a Sobol sequence has at most 2**30 = {SOBOL_MAX_POINTS} points; "
+                          "take fewer samples (or a [vary] grid beside them)")
+    n_cases, n_params = n_grid * n_samples, len(grid_names) + len(sample_names)
+    # what the case table holds (studies.sampling): the grid's points, made whole, and a Latin
+    # hypercube's whole draw (scipy's draw needs about four times its size); a Sobol
+    # sequence is drawn a chunk at a time
+    held = 3.0 * n_grid * max(len(grid_names), 1) * FLOAT_BYTES
+    if sample_names and spec.sample.method == "lhs":
+        held += 4.0 * n_samples * len(sample_names) * FLOAT_BYTES
+    check_memory(held, f"the study's case table ({float(n_cases):.3g} cases x {n_params} parameters)",
                  "vary fewer values, use a coarser grid or fewer samples, or split the study into several")
     per_case = (2 * optimisation.points if optimisation is not None else 1) * CASE_BYTES
     check_memory(float(min(spec.study.chunk_size, n_cases)) * per_case,

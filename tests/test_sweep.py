@@ -225,7 +225,7 @@ def test_a_sobol_study_of_ten_million_cases_takes_no_memory_for_its_table():
 
 
 def test_a_sobol_study_is_sized_by_what_it_holds_and_limited_to_scipys_points():
-    """Sobol rows are not held, so 10^9 samples pass the memory check (a Latin hypercube of as many
+    """Sobol rows are not held, so 10^9 samples pass the memory check (a Latin hypercube of 10^10
     is refused before it is drawn); more points than scipy's Sobol sequence has are refused by name."""
     from smoothride.errors import ResourceLimitError
 

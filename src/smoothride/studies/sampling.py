@@ -48,7 +48,7 @@ class CaseTable:
     seed : int
         The engine's seed.
     unit : ndarray or None
-        A Latin hypercube's whole draw in the unit cube, shape (n_samples, n_sampled).
+        A Latin hypercube's whole draw in the unit cube [-], shape (n_samples, n_sampled).
     """
 
     grid: np.ndarray

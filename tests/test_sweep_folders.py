@@ -93,6 +93,32 @@ def _rerun(study, out, results, recomputed):
     assert engine.run(study, out) == 0
 
 
+def test_the_manifest_is_written_once_a_while_and_lists_every_chunk_however_the_run_ends(finished, tmp_path,
+                                                                                        monkeypatch):
+    """A run rewrites the manifest at most once every MANIFEST_SECONDS (not after every chunk: O(chunks^2)),
+    and lists every chunk written when it ends: at its end, and when it is interrupted (the resume then
+    computes only what is left)."""
+    study, _, results = finished
+    writes = []
+    original = engine._write_manifest
+    monkeypatch.setattr(engine, "_write_manifest", lambda out, m, e: (writes.append(len(e)), original(out, m, e)))
+    monkeypatch.setattr(engine, "MANIFEST_SECONDS", 3600.0)
+    assert engine.run(study, tmp_path / "whole") == 3
+    assert writes == [0, 3]  # the new manifest, then once at the end
+    pd.testing.assert_frame_equal(read_results(tmp_path / "whole"), results)
+
+    def interrupt(index, rows):
+        if index == 1:
+            raise KeyboardInterrupt
+
+    writes.clear()
+    with pytest.raises(KeyboardInterrupt):
+        engine.run(study, tmp_path / "cut", progress=interrupt)
+    assert writes == [0, 2] and engine.status(tmp_path / "cut")["chunks_done"] == 2
+    assert engine.run(study, tmp_path / "cut") == 1
+    pd.testing.assert_frame_equal(read_results(tmp_path / "cut"), results)
+
+
 def test_manifest_records_each_chunk_and_every_unit(finished):
     study, out, results = finished
     manifest = json.loads((out / "manifest.json").read_text())

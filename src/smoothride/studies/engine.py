@@ -11,7 +11,9 @@ against their hash); one that is damaged, missing, or not listed is computed aga
 that cannot be read is rebuilt from the study and the chunks that pass a reading check (their
 metadata, columns, rows and case range); a folder of another study is refused.  Only chunks the
 manifest lists are results: other files in ``chunks/`` are ignored (:func:`read_results`).
-A chunk is written whole, by rename, or not at all; the manifest too.  A lock file (pid and
+A chunk is written whole, by rename, or not at all; the manifest too, at most once every
+:data:`MANIFEST_SECONDS` while a run lasts and when it ends however it ends (a killed run's
+last chunks not yet listed are computed again: at most that long of work).  A lock file (pid and
 host) keeps two sweeps off one folder; a lock whose process is gone (same host) is taken over.
 """
 
@@ -41,6 +43,9 @@ from smoothride.studies.spec import Study
 FORMAT = 2
 MANIFEST = "manifest.json"
 LOCK = "sweep.lock"
+#: the least time between two writes of the manifest during a run [s]: rewriting it after every
+#: chunk cost O(chunks^2) (10^7 cases in chunks of 5000: 2000 writes of up to 460 KB, 16 s of JSON)
+MANIFEST_SECONDS = 1.0
 #: the chunk files, and nothing else, for a glob (pandas, DuckDB): six digits, no stray copy
 CHUNK_GLOB = "chunk-[0-9][0-9][0-9][0-9][0-9][0-9].parquet"
 #: the key of smoothride's entry in a chunk's Parquet schema metadata
@@ -736,15 +741,21 @@ def run(study: Study, out: Path, executor=None, progress: Callable[[int, int], N
         if hasattr(executor, "start"):
             executor.start()
         units, digest = manifest["units"], manifest["hash"]
-        done = 0
-        for index, frame in executor.map(job(study), missing):
-            data = _chunk_bytes(study, digest, index, frame, units)
-            _write_bytes_atomic(data, chunk_path(out, index))
-            entries[index] = _entry(study, index, data)
-            _write_manifest(out, manifest, entries)
-            done += 1
-            if progress is not None:
-                progress(index, len(frame))
+        done, listed, written = 0, 0, time.monotonic()
+        try:
+            for index, frame in executor.map(job(study), missing):
+                data = _chunk_bytes(study, digest, index, frame, units)
+                _write_bytes_atomic(data, chunk_path(out, index))
+                entries[index] = _entry(study, index, data)
+                done += 1
+                if time.monotonic() - written >= MANIFEST_SECONDS:
+                    _write_manifest(out, manifest, entries)
+                    listed, written = done, time.monotonic()
+                if progress is not None:
+                    progress(index, len(frame))
+        finally:  # the end, an error or an interruption: every chunk written is listed
+            if done > listed:
+                _write_manifest(out, manifest, entries)
     return done
 
 

@@ -280,7 +280,7 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
         release_margin,
         switch_margin,
     )
-    from smoothride.kernel.model import evaluate
+    from smoothride.kernel.model import concepts_of, evaluate
 
     p, rt, rz = pack(car, road)
     fastest = linear.fastest_mode(car)
@@ -290,7 +290,8 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
     breaks = sorted({b for b in road.breakpoints() if 0.0 < b < duration} | {duration})
 
     s = initial_state(initial)
-    mode = initial_modes(0.0, s, p, rt, rz)
+    concepts = concepts_of(p)  # None for a valve damper: the kernels the single run compiled
+    mode = initial_modes(0.0, s, p, rt, rz, concepts)
     ds, o = np.empty(L.N_STATES), np.empty(L.N_OUTPUTS)
     valves = [j for j in range(2) if p[L.P_VALVE1 + j * L.N_VALVE_PARAMS + L.V_ON] > 0.0]
     semi_active = p[L.P_KIND] == L.DAMPER_SEMI_ACTIVE
@@ -302,7 +303,7 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
 
     def rhs(t, y):
         budget.spend(t)
-        evaluate(t, y, mode, p, rt, rz, ds, o)
+        evaluate(t, y, mode, p, rt, rz, ds, o, concepts)
         return ds.copy()
 
     def events_for_modes():
@@ -318,7 +319,7 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
                     evs.append((j, _terminal(ev, -1)))
             else:
                 g = lambda t, y, j=j: release_margin(  # noqa: E731
-                    t, y, mode, j, p, rt, rz, np.empty(L.N_STATES), np.empty(L.N_OUTPUTS))
+                    t, y, mode, j, p, rt, rz, np.empty(L.N_STATES), np.empty(L.N_OUTPUTS), concepts)
                 evs.append((j, _terminal(g, 1)))
         if semi_active:
             # +1 where the law commands another branch or regime than held: its first rise is the
@@ -334,7 +335,7 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
         return evs
 
     def watched(factor, t, y):
-        evaluate(t, y, mode, p, rt, rz, ds, o)
+        evaluate(t, y, mode, p, rt, rz, ds, o, concepts)
         return factor(y, o[L.O_ACC_BODY])
 
     def past_zero(sol, t_event, factor, before):
@@ -411,7 +412,8 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
                 if sliding:  # a slide ends: on the side it leaves to, as in the fixed-step kernel
                     leave_surface(s, int(mode[0]), p)
             else:
-                apply_stop_event(t_reached, s, mode, evs[k][0], p, rt, rz, np.empty(L.N_STATES), np.empty(L.N_OUTPUTS))
+                apply_stop_event(t_reached, s, mode, evs[k][0], p, rt, rz, np.empty(L.N_STATES), np.empty(L.N_OUTPUTS),
+                                 concepts)
             n_events += 1
             if n_events > 100000:
                 raise SolverError(f"more than 100000 valve or switch events before t = {t_reached:.6g} s (chattering)")

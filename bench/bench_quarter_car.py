@@ -22,12 +22,13 @@ import time
 from dataclasses import replace
 
 import numpy as np
-from flops import cpu_mhz, cpu_model, instruction_set, peak_gflops, step_operations
+from flops import cpu_mhz, instruction_set, peak_gflops, step_operations
 
 import smoothride as sr
 from smoothride.kernel.batch import LANES, integrate_batch
 from smoothride.kernel.layout import N_STATES
 from smoothride.presets import thesis_car
+from smoothride.resources import cpu_model
 from smoothride.solvers.packing import pack_many
 from smoothride.solvers.steps import step_counts
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import shutil
 import statistics
 import subprocess
@@ -28,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from smoothride.resources import cpu_model
 from smoothride.studies import engine
 from smoothride.studies.spec import parse_study
 
@@ -99,16 +99,6 @@ def case_by_case(s):
             simulate_batch([apply(car, s.names, row, s.raw) for row in rows], the_road, s.duration)
 
     return run
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def peak_memory(n: int, method: str) -> float:

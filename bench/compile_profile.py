@@ -20,7 +20,7 @@ import subprocess
 import sys
 import tempfile
 
-from flops import cpu_model
+from smoothride.resources import cpu_model
 
 _RUN = r"""
 import collections, json, sys, time

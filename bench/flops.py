@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import json
 import os
-import platform
 import subprocess
 import sys
 from collections import Counter
@@ -114,18 +113,6 @@ def step_operations() -> dict:
     counts = json.loads(done.stdout.strip().splitlines()[-1])
     counts["flops"] = counts.get("add", 0) + counts.get("mul", 0) + counts.get("div", 0)
     return counts
-
-
-def cpu_model() -> str:
-    """The CPU's model name (``/proc/cpuinfo``), or the platform's processor string."""
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def cpu_mhz() -> float:

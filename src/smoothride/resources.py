@@ -8,11 +8,31 @@ The limit is half the memory available when the run starts, or ``SMOOTHRIDE_MEMO
 from __future__ import annotations
 
 import os
+import platform
 
 from smoothride.errors import ParameterError, ResourceLimitError
 
 #: bytes per stored float
 FLOAT_BYTES = 8
+
+
+def cpu_model() -> str:
+    """The CPU's model name (Linux ``/proc/cpuinfo``; else what :mod:`platform` knows), printed
+    with every speed figure.
+
+    Returns
+    -------
+    str
+        The model name, or ``"unknown CPU"``.
+    """
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine() or "unknown CPU"
 
 
 def available_memory() -> int:

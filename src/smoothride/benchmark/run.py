@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 import os
-import platform
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -29,6 +28,7 @@ from smoothride.benchmark.tuning import (
 )
 from smoothride.benchmark.verdict import matched_table, verdict
 from smoothride.errors import ParameterError
+from smoothride.resources import cpu_model
 from smoothride.vehicles import QuarterCar
 
 #: the road whose matched point is each concept's ``tuned_parameters``
@@ -241,18 +241,8 @@ def run_benchmark(car: QuarterCar, settings: BenchmarkSettings, car_name: str = 
     doc = document(car, car_name, settings, reference, tunings)
     doc["timing"] = {"reference_s": t1 - t0, "tuning_s": t2 - t1, "total_s": time.perf_counter() - t0,
                      "per_concept_s": {t.concept: t.seconds for t in tunings},
-                     "cpu": _cpu(), "cores": os.cpu_count()}
+                     "cpu": cpu_model(), "cores": os.cpu_count()}
     return doc
-
-
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def _road_row(rc: RoadCase, limit: float) -> dict:

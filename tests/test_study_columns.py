@@ -12,7 +12,7 @@ from smoothride.presets import thesis_car
 from smoothride.response import Summary
 from smoothride.solvers.fixed_step import run_batch
 from smoothride.solvers.packing import pack_many
-from smoothride.studies.columns import apply, pack_columns, run_columns
+from smoothride.studies.columns import apply, pack_columns, run_columns, run_fields
 from smoothride.studies.spec import PARAMETERS
 
 ROAD = sr.Step(0.0254)
@@ -90,3 +90,40 @@ def test_a_base_car_without_valve_refuses_valve_columns_case_by_case():
     got = run_columns(base, {"valve.natural_frequency": np.array([50.0, 60.0])}, ROAD, 0.1, metrics=("max_jerk",))
     assert list(got["status"]) == ["invalid", "invalid"]
     assert "no valve" in got["message"][0]
+
+
+@pytest.mark.parametrize("travel", [None, 0.3 * 0.0254], ids=["needed-travel", "own-travel"])
+def test_the_optimisers_candidate_columns_run_as_their_designed_cars_to_the_bit(travel):
+    """design.optimize runs its candidates as columns (run_fields on the designed car, the valve
+    sized by travel_sizing): every packed row and summary metric equals that of the car of the
+    candidate's design (_candidate, sized_valve), on the step and the sine it is judged on."""
+    from smoothride.design.optimize import _candidate, _candidate_fields
+    from smoothride.design.procedure import design_valve
+    from smoothride.presets import thesis_shock
+    from smoothride.solvers.packing import pack, write_columns
+
+    base = design_valve(thesis_car(3), thesis_shock(3))
+    rng = np.random.default_rng(3)
+    xs = np.vstack([rng.uniform(30.0, 200.0, 40), rng.uniform(0.5, 6.0, 40), rng.uniform(0.5, 1.5, 40)]
+                   + ([rng.uniform(0.2, 1.0, 40)] if travel else []))
+    cars = [_candidate(base, xs[:, i], travel).designed_car for i in range(xs.shape[1])]
+    fields = _candidate_fields(base, xs, travel)
+    row, _, _ = pack(base.designed_car, ROAD)
+    params = np.tile(row, (xs.shape[1], 1))
+    write_columns(params, base.designed_car, **fields)
+    assert np.array_equal(params, pack_many(cars, ROAD)[0])
+    for road, duration in ((ROAD, 0.3), (sr.Sine.from_angular(base.amplitude, base.body_frequency), 0.4)):
+        got = run_fields(base.designed_car, road, duration, **fields)
+        expected = sr.simulate_batch(cars, road, duration)
+        for metric in Summary.UNITS:
+            assert np.array_equal(got[metric], [float(getattr(s, metric)) for s in expected], equal_nan=True), metric
+
+
+def test_run_fields_refuses_columns_of_different_lengths_and_unknown_metrics():
+    base = thesis_car(1)
+    with pytest.raises(sr.errors.ParameterError, match="one length"):
+        run_fields(base, ROAD, 0.1, vehicle={"sprung_mass": np.ones(3)}, valve={"mass": np.ones(2)})
+    with pytest.raises(sr.errors.ParameterError, match="'peak' is not a summary field"):
+        run_fields(base, ROAD, 0.1, vehicle={"sprung_mass": np.full(2, 300.0)}, metrics=("peak",))
+    with pytest.raises(sr.errors.ParameterError, match="not stable"):
+        run_fields(base, ROAD, 0.1, vehicle={"sprung_mass": np.full(2, 300.0)}, solver=sr.RK4(dt=0.05))

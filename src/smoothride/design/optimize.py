@@ -20,9 +20,10 @@ import numpy as np
 
 from smoothride.design import equations as eq
 from smoothride.design.procedure import ValveDesign
-from smoothride.design.sizing import sized_valve
+from smoothride.design.sizing import sized_valve, travel_sizing
 from smoothride.roads import Sine, Step
 from smoothride.simulation import simulate_batch
+from smoothride.studies.columns import run_fields
 from smoothride.vehicles import QuarterCar
 
 #: overshoot tolerance of the thesis's Figure 9 study [%]
@@ -66,13 +67,20 @@ class OptimizedDesign:
         return (1.0 - self.peak_jerk / self.baseline_peak_jerk) * 100.0
 
 
+def _candidate_values(base: ValveDesign, xs: np.ndarray, travel: float | None):
+    """omega_n, Ac, Av_max/Ac and r_max of the candidates ``xs`` (one column each: omega_n,
+    Av_max/Ac, Ac / Ac_2.13[, r_max as a fraction of the travel allowed]) [rad/s, m^2, -, m]."""
+    wn, ratio, scale = xs[0], xs[1], xs[2]
+    ac = base.orifice_area * scale
+    needed = eq.required_travel(base.design_acceleration, wn)
+    limit = needed if travel is None else np.minimum(travel, needed)
+    r_max = limit * xs[3] if xs.shape[0] > 3 else limit
+    return wn, ac, ratio, r_max
+
+
 def _candidate(base: ValveDesign, x: np.ndarray, travel: float | None) -> ValveDesign:
     """The design for parameters x = (omega_n, Av_max/Ac, Ac / Ac_2.13[, r_max fraction])."""
-    wn, ratio, scale = float(x[0]), float(x[1]), float(x[2])
-    ac = base.orifice_area * scale
-    needed = float(eq.required_travel(base.design_acceleration, wn))
-    limit = needed if travel is None else min(travel, needed)
-    r_max = limit * (float(x[3]) if x.size > 3 else 1.0)
+    wn, ac, ratio, r_max = (float(v) for v in _candidate_values(base, np.asarray(x, dtype=float), travel))
     r_max_t = float(eq.spring_deflection(base.design_acceleration, wn, base.car.gravity))
     r_i = float(eq.initial_compression(r_max_t, r_max))
     v = base.valve
@@ -80,10 +88,25 @@ def _candidate(base: ValveDesign, x: np.ndarray, travel: float | None) -> ValveD
                         damping_ratio=v.damping_ratio, travel=r_max, gravity=base.car.gravity,
                         flow_coefficient=v.flow_coefficient, flow_coefficient_rebound=v.flow_coefficient_rebound)
     sources = dict(base.sources, orifice_area="optimised", area_ratio="optimised", natural_frequency="optimised",
-                   max_opening="optimised" if x.size > 3 else base.sources["max_opening"])
+                   max_opening="optimised" if len(x) > 3 else base.sources["max_opening"])
     return replace(base, orifice_area=ac, area_ratio=ratio, max_area=ratio * ac, natural_frequency=wn,
                    spring_deflection=r_max_t, max_opening=r_max, initial_compression=r_i, valve=valve,
                    sources=sources)
+
+
+def _candidate_fields(base: ValveDesign, xs: np.ndarray, travel: float | None) -> dict:
+    """The fields of the candidates ``xs`` that differ from ``base.designed_car``'s, as columns for
+    :func:`~smoothride.studies.columns.run_fields`: each candidate's damper is :func:`_candidate`'s,
+    to the bit (sized by :func:`~smoothride.design.sizing.travel_sizing`, as :func:`sized_valve`
+    sizes it)."""
+    wn, ac, ratio, r_max = _candidate_values(base, xs, travel)
+    v = base.valve
+    spring_rate, damping, _, preload = travel_sizing(wn, design_acceleration=base.design_acceleration, mass=v.mass,
+                                                     damping_ratio=v.damping_ratio, travel=r_max,
+                                                     gravity=base.car.gravity)
+    return {"orifice": {"orifice_area": ac},
+            "valve": {"spring_rate": spring_rate, "damping": damping, "max_area": ratio * ac, "max_opening": r_max,
+                      "preload_force": preload}}
 
 
 def _peak(summary) -> float:
@@ -124,24 +147,28 @@ def optimize_design(base: ValveDesign, *, travel: float | None = None, seed: int
     sine_time = _SINE_CYCLES * 2 * math.pi / base.body_frequency
     ref_step = simulate_batch([reference_car], step, _STEP_DURATION)[0]
     ref_energy = simulate_batch([reference_car], sine, sine_time)[0].damper_energy
-    base_step = simulate_batch([base.designed_car], step, _STEP_DURATION)[0]
+    designed = base.designed_car
+    base_step = simulate_batch([designed], step, _STEP_DURATION)[0]
     counter = {"n": 0}
     seen: list[tuple[float, np.ndarray, float, float, float]] = []
 
     def evaluate(xs: np.ndarray) -> np.ndarray:
-        designs = [_candidate(base, xs[:, i], travel) for i in range(xs.shape[1])]
-        cars = [d.designed_car for d in designs]
-        steps = simulate_batch(cars, step, _STEP_DURATION)
-        sines = simulate_batch(cars, sine, sine_time)
-        counter["n"] += len(cars)
-        out = np.empty(len(cars))
-        for i, (s, e) in enumerate(zip(steps, sines)):
-            jerk = _peak(s) / _peak(base_step)
-            miss = max(0.0, abs(s.overshoot_percent - ref_step.overshoot_percent) - OVERSHOOT_TOLERANCE)
-            short = max(0.0, 1.0 - e.damper_energy / ref_energy)
+        # the candidates as columns of the designed car: no car or summary object each
+        fields = _candidate_fields(base, xs, travel)
+        steps = run_fields(designed, step, _STEP_DURATION, **fields, metrics=("max_jerk", "min_jerk",
+                                                                               "overshoot_percent"))
+        energies = run_fields(designed, sine, sine_time, **fields, metrics=("damper_energy",))["damper_energy"]
+        peaks = np.maximum(np.abs(steps["max_jerk"]), np.abs(steps["min_jerk"]))
+        counter["n"] += xs.shape[1]
+        out = np.empty(xs.shape[1])
+        for i in range(xs.shape[1]):
+            peak, overshoot, energy = float(peaks[i]), float(steps["overshoot_percent"][i]), float(energies[i])
+            jerk = peak / _peak(base_step)
+            miss = max(0.0, abs(overshoot - ref_step.overshoot_percent) - OVERSHOOT_TOLERANCE)
+            short = max(0.0, 1.0 - energy / ref_energy)
             out[i] = jerk + 10.0 * miss + 100.0 * short
             if miss == 0.0 and short == 0.0:
-                seen.append((_peak(s), xs[:, i].copy(), s.overshoot_percent, e.damper_energy / ref_energy, out[i]))
+                seen.append((peak, xs[:, i].copy(), overshoot, energy / ref_energy, out[i]))
         return out
 
     bounds = [(eq.MIN_VALVE_FREQUENCY, 200.0), (0.5, 6.0), (0.5, 1.5)]

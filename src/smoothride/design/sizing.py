@@ -1,7 +1,10 @@
 """The valve sized from its natural frequency: the one home of eqs. 2.15-2.17 and K, C from omega_n.
 
 Every caller that makes a valve from a frequency (the design procedure, its optimiser, the
-re-tuning of the thesis's program, parameter studies, the presets) calls :func:`sized_valve`.
+re-tuning of the thesis's program, parameter studies, the presets) calls :func:`sized_valve`,
+or sizes whole columns of cases by the functions it calls: :func:`valve_sizing` (the travel
+A2/omega_n^2, parameter studies) and :func:`travel_sizing` (a travel of the valve's own, the
+design optimiser's candidates).
 """
 
 from __future__ import annotations
@@ -41,6 +44,46 @@ def valve_sizing(natural_frequency, *, design_acceleration, mass, damping_ratio)
     """
     spring_rate, damping = eq.valve_spring_and_damping(mass, natural_frequency, damping_ratio)
     return spring_rate, damping, eq.required_travel(design_acceleration, natural_frequency)
+
+
+def travel_sizing(natural_frequency, *, design_acceleration, mass, damping_ratio, travel,
+                  gravity=STANDARD_GRAVITY):
+    """K, C, r_i and the preload f_i = K r_i of the valve with a travel r_max of its own
+    (eqs. 2.8, 2.16-2.17).
+
+    The sizing :func:`sized_valve` gives a valve with a ``travel``, unchecked and vectorised:
+    the design optimiser sizes its candidates' columns by it
+    (:mod:`smoothride.design.optimize`), to the bit as :func:`sized_valve` sizes one.
+
+    Parameters
+    ----------
+    natural_frequency : numeric
+        omega_n [rad/s].
+    design_acceleration : numeric
+        A2 of the design step (eq. 2.15) [m/s^2].
+    mass : numeric
+        Valve mass M [kg].
+    damping_ratio : numeric
+        zeta [-].
+    travel : numeric
+        The valve's travel r_max [m].
+    gravity : numeric
+        g [m/s^2].
+
+    Returns
+    -------
+    spring_rate : numeric
+        K = M omega_n^2 [N/m].
+    damping : numeric
+        C = 2 zeta M omega_n [N s/m].
+    initial_compression : numeric
+        r_i = (A2 + g)/omega_n^2 - r_max (eqs. 2.16-2.17) [m].
+    preload_force : numeric
+        f_i = K r_i [N].
+    """
+    spring_rate, damping = eq.valve_spring_and_damping(mass, natural_frequency, damping_ratio)
+    r_i = eq.initial_compression(eq.spring_deflection(design_acceleration, natural_frequency, gravity), travel)
+    return spring_rate, damping, r_i, spring_rate * r_i
 
 
 def sized_valve(
@@ -102,11 +145,11 @@ def sized_valve(
                                                     damping_ratio=zeta)
         max_opening, preload = float(needed), None
     else:
-        spring_rate, damping = eq.valve_spring_and_damping(m, wn, zeta)
         max_opening = positive("valve.max_opening", travel, "m")
-        r_i = float(eq.initial_compression(eq.spring_deflection(design_acceleration, wn, gravity), max_opening))
-        eq.check_closed_at_rest(r_i, wn, gravity)
-        preload = spring_rate * r_i
+        spring_rate, damping, r_i, preload = travel_sizing(wn, design_acceleration=design_acceleration, mass=m,
+                                                           damping_ratio=zeta, travel=max_opening, gravity=gravity)
+        eq.check_closed_at_rest(float(r_i), wn, gravity)
+        preload = float(preload)
     return Valve(mass=m, spring_rate=spring_rate, damping=damping, max_area=max_area, max_opening=max_opening,
                  preload_force=preload, flow_coefficient=flow_coefficient,
                  flow_coefficient_rebound=flow_coefficient_rebound)

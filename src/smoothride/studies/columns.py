@@ -362,6 +362,81 @@ def run_columns(car: QuarterCar, table, road, duration: float, *, valve_travel: 
     return out | {"status": status, "message": message}
 
 
+def run_fields(car: QuarterCar, road, duration: float, *, vehicle: dict | None = None, orifice: dict | None = None,
+               valve: dict | None = None, solver=None, metrics=None) -> dict[str, np.ndarray]:
+    """Summary metrics of ``car`` with whole columns of its records' fields set, on the batch kernel.
+
+    The columnar entry of callers that make their cases' fields themselves, and check them (the
+    design optimiser: each candidate's sized valve and orifice area): the fields are written into
+    ``car``'s packed row tiled (:func:`smoothride.solvers.packing.write_columns`), and every case
+    runs as the car made with its values runs through
+    :func:`smoothride.simulation.simulate_batch`, to the bit, with no Python object per case.
+    Unchecked: a value the records would refuse is the caller's to keep out.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The car whose other fields every case keeps; an orifice or inertial-valve damper where
+        ``orifice`` or ``valve`` is given.
+    road : road input
+        What every wheel meets.
+    duration : float
+        Simulated time [s].
+    vehicle : dict or None
+        :class:`~smoothride.vehicles.QuarterCar` field -> column [kg, N/m or m/s^2].
+    orifice : dict or None
+        :class:`~smoothride.dampers.OrificeDamper` field -> column [m^2, N s/m, N s^2/m^2, -, N or m/s].
+    valve : dict or None
+        :class:`~smoothride.dampers.Valve` field of the upward valve -> column [kg, N/m, N s/m,
+        m^2, m, N or N s^2/m^2].
+    solver : RK4 or None
+        Its ``dt`` for every case; ``None``: each case's default step.
+    metrics : sequence of str or None
+        The :class:`~smoothride.response.Summary` fields to return; ``None``: all.
+
+    Returns
+    -------
+    dict of str to ndarray
+        Each metric's column [its unit in ``Summary.UNITS``; ``liftoff`` 0 or 1], one entry per case.
+
+    Raises
+    ------
+    ParameterError
+        For columns of different lengths, an unknown metric, or a case whose step is not stable.
+    FloatingPointError
+        Where an entry or the run overflows (as :func:`smoothride.simulation.simulate_batch` raises).
+    """
+    from smoothride.simulation import _check_run
+    from smoothride.solvers.notice import announce_compiling
+    from smoothride.solvers.packing import pack, write_columns
+
+    given = {**(vehicle or {}), **(orifice or {}), **(valve or {})}
+    sizes = {np.size(v) for v in given.values() if np.ndim(v) > 0}
+    if len(sizes) != 1:
+        raise ParameterError(f"run_fields needs columns of one length, got {sorted(sizes) or 'none'}")
+    n = sizes.pop()
+    metrics = tuple(Summary.UNITS) if metrics is None else tuple(metrics)
+    unknown = sorted(set(metrics) - set(Summary.UNITS))
+    if unknown:
+        raise ParameterError(f"metric {unknown[0]!r} is not a summary field; one of {', '.join(Summary.UNITS)}")
+    duration = _check_run(road, duration)
+    announce_compiling()
+    row, rt, rz = pack(car, road)
+    params = np.tile(row, (n, 1))
+    with np.errstate(over="raise"):
+        write_columns(params, car, vehicle=vehicle, orifice=orifice, valve=valve)
+    damper = car.damper
+    travel = np.full(n, math.nan)
+    if isinstance(damper, InertialValveDamper):
+        travel[:] = (valve or {}).get("max_opening", damper.valve.max_opening)
+    values, ran = _run_packed(PackedCases(params, rt, rz, travel, np.ones(n, dtype=bool)), np.arange(n), road,
+                              duration, solver)
+    if ran.size < n:
+        first = int(np.setdiff1d(np.arange(n), ran)[0])
+        raise ParameterError(f"run_fields: the step of case {first} is not stable ({n - ran.size} such cases)")
+    return {m: values[m] for m in metrics}
+
+
 def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, solver):
     """The summary columns of the packed ``rows`` whose step is stable, and those rows; raises
     where :func:`smoothride.simulation.simulate_batch` would (an overflow is an error)."""

@@ -10,7 +10,7 @@ entry point, Parquet output, manifest) and the kernel alone on the same cases
 round of each, and the ratio sweep / kernel of the best rounds and of every round.
 Beside them, the path sweeps took before (a car per case, ``simulate_batch`` per chunk).
 ``--memory N`` runs sweeps of 10^4 .. N cases each in a fresh process and prints its peak RSS
-(``--sample``: Latin hypercube, whose whole draw is kept, or Sobol, drawn a chunk at a time).
+(``--sample``: Latin hypercube, whose strata are kept, or Sobol, drawn a chunk at a time).
 """
 
 from __future__ import annotations

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import signal
@@ -206,13 +207,15 @@ def test_each_chunk_holds_the_rows_of_the_whole_draw(method):
 
 def test_a_sobol_study_of_ten_million_cases_takes_no_memory_for_its_table():
     """Sobol rows are drawn a chunk at a time: parsing 10^7 cases and making a chunk allocate
-    kilobytes, not the 160 MB of the whole table (a Latin hypercube keeps its draw)."""
+    kilobytes, not the 160 MB of the whole table (a Latin hypercube keeps its strata)."""
     import tracemalloc
 
     raw = {"study": {"chunk_size": 5000, "seed": 1}, "base": {"preset": 1},
            "sample": {"method": "sobol", "n": 10_000_000, "vehicle.sprung_mass": {"range": ["400 kg", "600 kg"]},
                       "valve.natural_frequency": {"range": ["40 rad/s", "90 rad/s"]}},
            "metrics": {"keep": ["max_jerk"]}}
+    small = parse_study({**raw, "sample": {**raw["sample"], "n": 8}})  # what it imports, imported untraced
+    small.chunk(0)
     tracemalloc.start()
     try:
         study = parse_study(raw)
@@ -222,6 +225,44 @@ def test_a_sobol_study_of_ten_million_cases_takes_no_memory_for_its_table():
         tracemalloc.stop()
     assert study.n_cases == 10_000_000 and rows.shape == (5000, 2) and cases[-1] == 9_999_999
     assert peak < 5e6, peak
+
+
+@pytest.mark.parametrize("dimension, n, seed", [(1, 1, 0), (2, 7, 3), (3, 1000, 12345), (5, 333, 1)])
+def test_a_latin_hypercubes_strata_and_chunks_are_scipys_draw(dimension, n, seed):
+    """lhs_strata keeps scipy's permutations (4-byte integers) and lhs_rows draws a chunk's
+    offsets again: every chunk equals the rows of qmc.LatinHypercube's whole draw, to the bit."""
+    from scipy.stats import qmc
+
+    from smoothride.studies.sampling import lhs_rows, lhs_strata
+
+    draw = qmc.LatinHypercube(dimension, seed=seed).random(n)
+    strata = lhs_strata(dimension, n, seed)
+    assert strata.dtype == np.int32 and strata.shape == (dimension, n)
+    edges = sorted({0, n, *np.random.default_rng(0).integers(0, n + 1, 4).tolist()})
+    chunks = [lhs_rows(strata, seed, lo, hi) for lo, hi in itertools.pairwise(edges)]
+    np.testing.assert_array_equal(np.vstack(chunks), draw)
+
+
+def test_a_latin_hypercube_study_holds_its_strata_only():
+    """Parsing a Latin hypercube of 10^6 samples of two parameters and making its last chunk
+    allocates its strata (8 MB) and a chunk, not the whole draw and scipy's temporaries (48 MB)."""
+    import tracemalloc
+
+    raw = {"study": {"chunk_size": 5000, "seed": 1}, "base": {"preset": 1},
+           "sample": {"method": "lhs", "n": 1_000_000, "vehicle.sprung_mass": {"range": ["400 kg", "600 kg"]},
+                      "valve.natural_frequency": {"range": ["40 rad/s", "90 rad/s"]}},
+           "metrics": {"keep": ["max_jerk"]}}
+    small = parse_study({**raw, "sample": {**raw["sample"], "n": 8}})  # what it imports, imported untraced
+    small.chunk(0)
+    tracemalloc.start()
+    try:
+        study = parse_study(raw)
+        cases, rows = study.chunk(study.n_chunks - 1)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert rows.shape == (5000, 2) and cases[-1] == 999_999
+    assert peak < 16e6, peak
 
 
 def test_a_sobol_study_is_sized_by_what_it_holds_and_limited_to_scipys_points():

@@ -3,9 +3,10 @@ every point of its [vary] grid (the grid innermost: case = i_sample * n_grid + j
 
 Implements no thesis equation.  A Sobol study's rows are drawn for each chunk alone
 (:meth:`scipy.stats.qmc.Sobol.fast_forward` to the chunk's first sample), so its memory does not
-grow with the number of cases; a Latin hypercube needs its whole draw (each dimension is one
-permutation of all samples' strata), which is kept in the unit cube, 8 bytes per sampled
-parameter and sample.  Either way a chunk's rows are those of the whole table, to the bit.
+grow with the number of cases.  A Latin hypercube needs each dimension's permutation of all
+samples' strata, which is kept (4 bytes per sampled parameter and sample, up to 2**31 samples); the uniform offsets
+within the strata are drawn again for each chunk alone.  Either way a chunk's rows are those of
+the whole table, to the bit (tested against scipy's own draw).
 """
 
 from __future__ import annotations
@@ -30,6 +31,61 @@ def _draw(engine, n: int) -> np.ndarray:
         return engine.random(n)
 
 
+def lhs_strata(dimension: int, n: int, seed: int) -> np.ndarray:
+    """The strata of the scrambled Latin hypercube ``qmc.LatinHypercube(dimension, seed=seed).random(n)``.
+
+    scipy draws that hypercube as (perm - u) / n: first u, n x ``dimension`` uniforms from
+    ``numpy.random.default_rng(seed)``, then one shuffle of 1..n per dimension.  The same
+    generator, advanced past the uniforms, gives the same shuffles here, in 4-byte integers, so
+    that the whole draw need not be held (:func:`lhs_rows` draws a chunk's uniforms again).
+
+    Parameters
+    ----------
+    dimension : int
+        Sampled parameters d [-].
+    n : int
+        Samples [-].
+    seed : int
+        The engine's seed [-].
+
+    Returns
+    -------
+    strata : ndarray of int32 (int64 from 2**31 samples)
+        Each dimension's stratum (1..n) of each sample [-], shape (dimension, n).
+    """
+    rng = np.random.default_rng(seed)
+    rng.bit_generator.advance(n * dimension)  # past the uniforms: one 64-bit draw each
+    dtype = np.int32 if n < 2**31 else np.int64
+    strata = np.empty((dimension, n), dtype=dtype)
+    for i in range(dimension):
+        strata[i] = np.arange(1, n + 1, dtype=dtype)
+        rng.shuffle(strata[i])
+    return strata
+
+
+def lhs_rows(strata: np.ndarray, seed: int, lo: int, hi: int) -> np.ndarray:
+    """Samples ``lo`` to ``hi`` (excluded) of the Latin hypercube of :func:`lhs_strata`, in the unit cube.
+
+    Parameters
+    ----------
+    strata : ndarray of int32
+        :func:`lhs_strata`'s strata, shape (dimension, n) [-].
+    seed : int
+        Its seed [-].
+    lo, hi : int
+        The first sample and the one after the last [-].
+
+    Returns
+    -------
+    unit : ndarray
+        The samples [-], shape (hi - lo, dimension), equal to the rows of scipy's draw.
+    """
+    dimension, n = strata.shape
+    rng = np.random.default_rng(seed)
+    rng.bit_generator.advance(lo * dimension)
+    return (strata[:, lo:hi].T - rng.uniform(size=(hi - lo, dimension))) / n
+
+
 @dataclass(frozen=True)
 class CaseTable:
     """The cases of a study: ``n_samples`` quasi-random samples crossed with ``grid``.
@@ -47,8 +103,8 @@ class CaseTable:
         Each sampled parameter's [low, high], shape (n_sampled, 2), SI.
     seed : int
         The engine's seed.
-    unit : ndarray or None
-        A Latin hypercube's whole draw in the unit cube [-], shape (n_samples, n_sampled).
+    strata : ndarray or None
+        A Latin hypercube's strata (:func:`lhs_strata`) [-], shape (n_sampled, n_samples).
     """
 
     grid: np.ndarray
@@ -56,7 +112,7 @@ class CaseTable:
     method: str | None = None
     bounds: np.ndarray | None = None
     seed: int = 0
-    unit: np.ndarray | None = None
+    strata: np.ndarray | None = None
 
     @classmethod
     def make(cls, grid: np.ndarray, method: str | None = None, n_samples: int = 1, bounds: np.ndarray | None = None,
@@ -79,14 +135,14 @@ class CaseTable:
         Returns
         -------
         CaseTable
-            The table (a Latin hypercube drawn whole here, a Sobol sequence a chunk at a time).
+            The table (a Latin hypercube's strata drawn here, every sample's values a chunk at a time).
         """
-        unit = None
+        strata = None
         if method == "lhs":
             assert bounds is not None
-            unit = _draw(_engine(method, bounds.shape[0], seed), n_samples)
+            strata = lhs_strata(bounds.shape[0], n_samples, seed)
         return cls(grid=grid, n_samples=n_samples if method else 1, method=method, bounds=bounds, seed=seed,
-                   unit=unit)
+                   strata=strata)
 
     @property
     def n_cases(self) -> int:
@@ -97,8 +153,8 @@ class CaseTable:
         """Samples ``lo`` to ``hi`` (excluded), scaled to the bounds [SI]."""
         if self.method is None or self.bounds is None:
             return np.zeros((hi - lo, 0))
-        if self.unit is not None:
-            unit = self.unit[lo:hi]
+        if self.strata is not None:
+            unit = lhs_rows(self.strata, self.seed, lo, hi)
         else:
             engine = _engine(self.method, self.bounds.shape[0], self.seed)
             if lo > 0:  # scipy's fast_forward(0) fails

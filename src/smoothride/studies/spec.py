@@ -502,11 +502,10 @@ def check_study_size(spec, grid_names: tuple[str, ...], sample_names: tuple[str,
                           "take fewer samples (or a [vary] grid beside them)")
     n_cases, n_params = n_grid * n_samples, len(grid_names) + len(sample_names)
     # what the case table holds (studies.sampling): the grid's points, made whole, and a Latin
-    # hypercube's whole draw (scipy's draw needs about four times its size); a Sobol
-    # sequence is drawn a chunk at a time
+    # hypercube's strata (4-byte integers); a Sobol sequence is drawn a chunk at a time
     held = 3.0 * n_grid * max(len(grid_names), 1) * FLOAT_BYTES
     if sample_names and spec.sample.method == "lhs":
-        held += 4.0 * n_samples * len(sample_names) * FLOAT_BYTES
+        held += 4.0 * n_samples * len(sample_names)
     check_memory(held, f"the study's case table ({float(n_cases):.3g} cases x {n_params} parameters)",
                  "vary fewer values, use a coarser grid or fewer samples, or split the study into several")
     per_case = (2 * optimisation.points if optimisation is not None else 1) * CASE_BYTES

@@ -1,7 +1,8 @@
 """Benchmark: N step responses of shock #1 with randomly perturbed parameters.
 
 Prints the CPU model, the instruction set and lanes the kernel was compiled for, the flops of one
-step (``bench/flops.py``) and the achieved GFLOP/s against the machine's peak, and simulations
+step (``bench/flops.py``) and the achieved GFLOP/s against the machine's peak (the data sheet's, and
+the rate a loop of independent FMAs reaches here on one core and on all), and simulations
 per second for the batch kernel on all cores (alone, packed arrays in and
 metrics out, and through ``simulate_batch``, which adds packing the cars and making their
 summaries in Python), the single-run kernel (through ``simulate``) and scipy's solve_ivp (LSODA,
@@ -22,7 +23,7 @@ import time
 from dataclasses import replace
 
 import numpy as np
-from flops import cpu_mhz, instruction_set, peak_gflops, step_operations
+from flops import cpu_mhz, instruction_set, measured_peak_gflops, peak_gflops, step_operations
 
 import smoothride as sr
 from smoothride.kernel.batch import LANES, integrate_batch
@@ -129,9 +130,12 @@ def main() -> None:
     peak = peak_gflops(cores, width, mhz)
     print(f"CPU: {cpu_model()} ({mhz:.0f} MHz nominal), {cores} cores; compiled for {isa} "
           f"({width} doubles a vector), {LANES} lanes")
+    one, every = measured_peak_gflops(cores)
     print(f"one step: {ops['flops']} flops ({ops.get('div', 0)} of them divisions; bench/flops.py); batch kernel "
           f"{achieved:.1f} GFLOP/s = {achieved / peak:.0%} of the {peak:.0f} GFLOP/s peak "
           f"({cores} cores x {mhz / 1000:.2f} GHz x {width} doubles x 2 FMA units x 2)")
+    print(f"measured peak (a loop of independent FMAs, flops.measured_peak_gflops): {one:.1f} GFLOP/s on one core, "
+          f"{every:.1f} on {cores} ({every / one:.2f}x); the batch kernel reaches {achieved / every:.0%} of it")
     assert all(abs(s.max_jerk - b.max_jerk) <= 1e-9 * abs(b.max_jerk) for s, b in zip(single, batch))
 
 

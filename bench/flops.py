@@ -146,6 +146,62 @@ def peak_gflops(cores: int, doubles_per_vector: int, mhz: float, fma_units: int 
     return cores * mhz * 1e-3 * doubles_per_vector * fma_units * 2
 
 
+def measured_peak_gflops(cores: int, seconds: float = 0.3, rounds: int = 3) -> tuple[float, float]:
+    """The double-precision rate [GFLOP/s] of a loop of nothing but independent FMAs on L1 data,
+    on one core and on ``cores`` cores at once (best of ``rounds``, each about ``seconds`` long).
+
+    What this machine delivers to compiled code, beside :func:`peak_gflops`' data-sheet figure: a
+    virtual machine's cores may share physical cores (hyper-threads) or be shared with other
+    guests, and a core may run AVX-512 at a lower clock.  64 accumulators (8 chains of 512-bit
+    FMAs, 16 of 256-bit) cover the FMA units' latency.
+    """
+    import time
+
+    import numba
+    import numpy as np
+    from numba import njit, prange
+
+    @njit(fastmath=True)
+    def fmas(a, n):
+        acc = np.zeros(64)
+        for _ in range(n):
+            for i in range(64):
+                acc[i] = acc[i] * 0.9999999 + a[i]
+        return acc.sum()
+
+    @njit(parallel=True)
+    def spread(a, n, jobs):
+        out = np.zeros(jobs)
+        for j in prange(jobs):
+            out[j] = fmas(a, n)
+        return out
+
+    from smoothride.kernel.compiler import configure
+
+    configure()  # the vector width the kernels are compiled for (512-bit where AVX-512 is)
+    a = np.random.default_rng(0).random(64)
+    spread(a, 10, 1)
+    n = 1000
+    while True:  # calibrate n to about ``seconds`` on one core
+        t = time.perf_counter()
+        spread(a, n, 1)
+        if time.perf_counter() - t > seconds / 4:
+            break
+        n *= 4
+    n = int(n * seconds / max(time.perf_counter() - t, 1e-9))
+    rates = []
+    for jobs in (1, cores):
+        numba.set_num_threads(jobs)
+        best = 0.0
+        for _ in range(rounds):
+            t = time.perf_counter()
+            spread(a, n, jobs)
+            best = max(best, 2.0 * 64 * n * jobs / (time.perf_counter() - t) * 1e-9)
+        rates.append(best)
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    return rates[0], rates[1]
+
+
 if __name__ == "__main__":
     c = step_operations()
     print(f"one batch-kernel step of shock #1 (valve free): {c['flops']} flops "

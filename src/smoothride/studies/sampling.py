@@ -31,6 +31,14 @@ def _draw(engine, n: int) -> np.ndarray:
         return engine.random(n)
 
 
+def _generator(seed: int, skipped: int) -> np.random.Generator:
+    """``numpy.random.default_rng(seed)`` (scipy's engine's generator) after ``skipped`` doubles:
+    each double is one 64-bit draw of its PCG64."""
+    bits = np.random.PCG64(seed)
+    bits.advance(skipped)
+    return np.random.Generator(bits)
+
+
 def lhs_strata(dimension: int, n: int, seed: int) -> np.ndarray:
     """The strata of the scrambled Latin hypercube ``qmc.LatinHypercube(dimension, seed=seed).random(n)``.
 
@@ -53,8 +61,7 @@ def lhs_strata(dimension: int, n: int, seed: int) -> np.ndarray:
     strata : ndarray of int32 (int64 from 2**31 samples)
         Each dimension's stratum (1..n) of each sample [-], shape (dimension, n).
     """
-    rng = np.random.default_rng(seed)
-    rng.bit_generator.advance(n * dimension)  # past the uniforms: one 64-bit draw each
+    rng = _generator(seed, n * dimension)  # past the uniforms
     dtype = np.int32 if n < 2**31 else np.int64
     strata = np.empty((dimension, n), dtype=dtype)
     for i in range(dimension):
@@ -81,8 +88,7 @@ def lhs_rows(strata: np.ndarray, seed: int, lo: int, hi: int) -> np.ndarray:
         The samples [-], shape (hi - lo, dimension), equal to the rows of scipy's draw.
     """
     dimension, n = strata.shape
-    rng = np.random.default_rng(seed)
-    rng.bit_generator.advance(lo * dimension)
+    rng = _generator(seed, lo * dimension)
     return (strata[:, lo:hi].T - rng.uniform(size=(hi - lo, dimension))) / n
 
 

@@ -127,3 +127,57 @@ def test_run_fields_refuses_columns_of_different_lengths_and_unknown_metrics():
         run_fields(base, ROAD, 0.1, vehicle={"sprung_mass": np.full(2, 300.0)}, metrics=("peak",))
     with pytest.raises(sr.errors.ParameterError, match="not stable"):
         run_fields(base, ROAD, 0.1, vehicle={"sprung_mass": np.full(2, 300.0)}, solver=sr.RK4(dt=0.05))
+
+
+def _extras_table(base, n, seed, names):
+    """Identification's extra fields (travel, preload, rebound, friction, blow-off) drawn around plausible values."""
+    rng = np.random.default_rng(seed)
+    valve = base.damper.valve
+    ranges = {"valve.max_opening": (0.5 * valve.max_opening, 1.5 * valve.max_opening),
+              "valve.preload_force": (0.5 * valve.mass * 9.81, 2.0 * valve.mass * 9.81),
+              "damper.rebound_factor": (0.5, 1.5), "damper.coulomb_friction": (0.0, 40.0),
+              "blowoff.pressure": (1e6, 4e6), "blowoff.slope_ratio": (0.0, 1.0)}
+    return {k: rng.uniform(*ranges[k], n) for k in names}
+
+
+EXTRA_SETS = [
+    ("valve.max_opening", "valve.preload_force"),
+    ("damper.rebound_factor", "damper.coulomb_friction", "blowoff.pressure", "blowoff.slope_ratio"),
+    ("valve.natural_frequency", "vehicle.sprung_mass", "valve.max_opening", "blowoff.pressure",
+     "damper.coulomb_friction"),
+]
+
+
+@pytest.mark.parametrize("travel", ["needed", "fixed"])
+@pytest.mark.parametrize("names", EXTRA_SETS, ids=["valve", "orifice", "mixed"])
+def test_identifications_extra_fields_run_as_columns_as_apply_makes_their_cars(names, travel):
+    """The valve's travel and preload, the orifice's rebound factor, friction and blow-off (made
+    where the car has none) as columns, alone and beside a study's parameters: every packed row
+    and summary metric equals that of the car apply makes (to the bit)."""
+    base = thesis_car(1)
+    assert base.damper.orifice.blowoff is None
+    rng = np.random.default_rng(len(names))
+    table = {k: base_value(base, k) * rng.uniform(0.7, 1.3, 40) for k in names if k in PARAMETERS}
+    table |= _extras_table(base, 40, seed=len(names), names=[k for k in names if k not in PARAMETERS])
+    cars = _cars(base, table, travel)
+    packed = pack_columns(base, table, ROAD, valve_travel=travel)
+    assert packed.valid.all()
+    assert np.array_equal(packed.params, pack_many(cars, ROAD)[0])
+    got = run_columns(base, table, ROAD, 0.2, valve_travel=travel)
+    expected = sr.simulate_batch(cars, ROAD, 0.2)
+    for metric in Summary.UNITS:
+        assert np.array_equal(got[metric], [float(getattr(s, metric)) for s in expected], equal_nan=True), metric
+
+
+def test_extra_fields_a_record_refuses_get_its_message():
+    """A negative friction or a slope ratio above 1 is held back by the screen and refused by the
+    record (apply's message); a slope ratio without a blow-off of the car's own or a pressure is
+    refused, case by case, with the reason."""
+    base = thesis_car(1)
+    table = {"damper.coulomb_friction": np.array([10.0, -1.0, 5.0]), "blowoff.pressure": np.full(3, 2e6),
+             "blowoff.slope_ratio": np.array([0.2, 0.3, 1.5])}
+    got = run_columns(base, table, ROAD, 0.1, metrics=("max_jerk",))
+    assert list(got["status"]) == ["ok", "invalid", "invalid"]
+    assert "damper.coulomb_friction" in got["message"][1] and "blowoff.slope_ratio" in got["message"][2]
+    alone = run_columns(base, {"blowoff.slope_ratio": np.array([0.2])}, ROAD, 0.1, metrics=("max_jerk",))
+    assert list(alone["status"]) == ["invalid"] and "no blow-off valve" in alone["message"][0]

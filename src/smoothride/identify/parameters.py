@@ -1,34 +1,27 @@
 """The parameters an identification fits: their names, units, default bounds, and how they are set on a car.
 
-Names are those of study files (:data:`smoothride.studies.spec.PARAMETERS`, set on a car by
-:func:`smoothride.studies.cases.apply`, the valve's travel held as it is), and a few that study
-files do not vary yet but a measurement can tell (:data:`EXTRA_PARAMETERS`): the valve's travel
-and preload, and the orifice damper's rebound factor, Coulomb friction and blow-off valve.
+Names are those of study files (:data:`smoothride.studies.spec.PARAMETERS`) and a few that study
+files do not vary yet but a measurement can tell (:data:`smoothride.studies.spec.EXTRA_PARAMETERS`:
+the valve's travel and preload, and the orifice damper's rebound factor, Coulomb friction and
+blow-off valve), all set on a car by :func:`smoothride.studies.columns.apply`, the valve's travel
+held as it is.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
-from smoothride.dampers import BlowOff, InertialValveDamper, OrificeDamper
+from smoothride.dampers import InertialValveDamper, OrificeDamper
 from smoothride.errors import ParameterError
 from smoothride.studies.columns import apply
-from smoothride.studies.spec import PARAMETERS
+from smoothride.studies.spec import COLUMN_PARAMETERS
 from smoothride.units import STANDARD_GRAVITY, angular_frequency, quantity
 
-#: parameters an identification can fit beyond a study's: path -> SI unit
-EXTRA_PARAMETERS = {
-    "valve.max_opening": "m",
-    "valve.preload_force": "N",
-    "damper.rebound_factor": "dimensionless",
-    "damper.coulomb_friction": "N",
-    "blowoff.pressure": "Pa",
-    "blowoff.slope_ratio": "dimensionless",
-}
-#: every parameter ``--fit`` may name: path -> SI unit
-FITTABLE = {**PARAMETERS, **EXTRA_PARAMETERS}
-#: a car's parameters set through :func:`smoothride.studies.cases.apply`, the valve's travel kept
+#: every parameter ``--fit`` may name (a study's, and
+#: :data:`smoothride.studies.spec.EXTRA_PARAMETERS`): path -> SI unit
+FITTABLE = COLUMN_PARAMETERS
+#: a car's parameters set through :func:`smoothride.studies.columns.apply`, the valve's travel kept
 _STUDY_BASE = {"base": {"valve_travel": "fixed"}}
 
 
@@ -322,11 +315,11 @@ def make_parameters(car, names, bounds=None, scale: float | None = None) -> tupl
 def with_parameters(car, names, values):
     """``car`` with the parameters ``names`` set to ``values`` (SI).
 
-    Study parameters go through :func:`smoothride.studies.cases.apply` with the valve's travel
-    held (``valve_travel = "fixed"``: K and C follow from M, omega_n and zeta; Av_max from the
-    area ratio); then the travel and preload of the valve, the orifice's rebound factor, Coulomb
-    friction and blow-off (:data:`EXTRA_PARAMETERS`), a blow-off made (slope ratio 0.1) where the
-    damper has none.
+    :func:`smoothride.studies.columns.apply` with the valve's travel held (``valve_travel =
+    "fixed"``: K and C follow from M, omega_n and zeta; Av_max from the area ratio); then the
+    travel and preload of the valve, the orifice's rebound factor, Coulomb friction and blow-off
+    (:data:`smoothride.studies.spec.EXTRA_PARAMETERS`), a blow-off made (slope ratio 0.1) where
+    the damper has none.
 
     Parameters
     ----------
@@ -342,35 +335,4 @@ def with_parameters(car, names, values):
     QuarterCar
         A new car; ``car`` is unchanged.
     """
-    values = [float(v) for v in values]
-    study = [(n, v) for n, v in zip(names, values) if n in PARAMETERS]
-    extra = {n: v for n, v in zip(names, values) if n in EXTRA_PARAMETERS}
-    if study:
-        car = apply(car, [n for n, _ in study], [v for _, v in study], _STUDY_BASE)
-    if not extra:
-        return car
-    damper = car.damper
-    valved = isinstance(damper, InertialValveDamper)
-    orifice = damper.orifice if valved else damper
-    valve = damper.valve if valved else None
-    fields = {k.split(".", 1)[1]: v for k, v in extra.items() if k.startswith("damper.")}
-    if fields:
-        orifice = replace(orifice, **fields)
-    blow = {k.split(".", 1)[1]: v for k, v in extra.items() if k.startswith("blowoff.")}
-    if blow:
-        current = orifice.blowoff
-        if current is None:
-            if "pressure" not in blow:
-                raise ParameterError("blowoff.slope_ratio is fitted but the damper has no blow-off valve; fit "
-                                     "blowoff.pressure too")
-            current = BlowOff(blow["pressure"])
-        orifice = replace(orifice, blowoff=replace(current, **blow))
-    valve_fields = {k.split(".", 1)[1]: v for k, v in extra.items() if k.startswith("valve.")}
-    if valve_fields:
-        if valve is None:
-            raise ParameterError(f"{next(iter(valve_fields))}: the damper has no valve")
-        valve = replace(valve, **valve_fields)
-    if not valved:
-        return car.with_damper(orifice)
-    assert valve is not None
-    return car.with_damper(InertialValveDamper(orifice, valve, damper.down_valve))
+    return apply(car, names, values, _STUDY_BASE)

@@ -1,19 +1,18 @@
 """A table of runs as an identification problem: summary values (overshoot, peak acceleration,
-peak jerk, ...) of many runs, each candidate's runs integrated together on the batch kernel:
-as columns (:func:`smoothride.studies.columns.run_columns`) when every fitted parameter is a
-study's, else a car per candidate (:func:`smoothride.simulation.simulate_batch`)."""
+peak jerk, ...) of many runs, each candidate's runs integrated together on the batch kernel as
+columns (:func:`smoothride.studies.columns.run_columns`: every fittable parameter is a column,
+the candidates need no car each)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from smoothride.errors import ParameterError
-from smoothride.identify._model import CANDIDATE_ERRORS, Steps, candidate_cars
+from smoothride.identify._model import Steps
 from smoothride.identify.fitting import Channel, Problem
 from smoothride.identify.parameters import base_value, make_parameters
 from smoothride.response import Summary
 from smoothride.studies.columns import run_columns
-from smoothride.studies.spec import PARAMETERS
 
 #: the Jacobian's step (normalised coordinate) [-]: peaks are sampled at the time steps and jitter
 #: with them as a parameter moves, so the Jacobian is a secant across 1 % of the box
@@ -62,28 +61,16 @@ def runs_problem(cars, runs, names, bounds=None) -> Problem:
     scale = np.array([max(abs(v), _FLOOR.get(Summary.UNITS[col], 1e-12)) for v, (col, _) in zip(measured, where)])
     positions = {i: [(k, col) for k, (col, j) in enumerate(where) if j == i] for i in range(len(runs))}
 
-    columnar = all(n in PARAMETERS for n in names)
-
     def predict(X):
         X = np.atleast_2d(X)
         out = np.full((len(X), measured.size), np.nan)
-        for i, run in enumerate(runs):
-            if columnar:  # a study's parameters: the candidates as columns, no car each
-                kept = [col for _, col in positions[i]]
-                result = run_columns(cars[i], {n: X[:, j] for j, n in enumerate(names)}, run.road(), run.duration,
-                                     valve_travel="fixed", solver=steps[id(cars[i])].solver(), metrics=kept)
-                ran = np.isin(result["status"], ("ok", "diverged"))
-                for k, col in positions[i]:
-                    out[ran, k] = result[col][ran]
-                continue
-            made = candidate_cars(cars[i], names, X)
-            good = [j for j, c in enumerate(made) if c is not None]
-            summaries = _batch([made[j] for j in good], run.road(), run.duration, steps[id(cars[i])].solver())
-            for j, s in zip(good, summaries):
-                if s is None:
-                    continue
-                for k, col in positions[i]:
-                    out[j, k] = float(getattr(s, col))
+        for i, run in enumerate(runs):  # the candidates as columns, no car each (refused ones: NaN)
+            kept = [col for _, col in positions[i]]
+            result = run_columns(cars[i], {n: X[:, j] for j, n in enumerate(names)}, run.road(), run.duration,
+                                 valve_travel="fixed", solver=steps[id(cars[i])].solver(), metrics=kept)
+            ran = np.isin(result["status"], ("ok", "diverged"))
+            for k, col in positions[i]:
+                out[ran, k] = result[col][ran]
         return out
 
     start = np.array([base_value(cars[0], n) for n in names], dtype=float)
@@ -96,21 +83,3 @@ def runs_problem(cars, runs, names, bounds=None) -> Problem:
 
     return Problem(parameters, predict, measured, scale, channels, sizes, start, prepare, diff_step=SECANT_STEP)
 
-
-def _batch(cars, road, duration, solver):
-    """Summaries of ``cars`` on the batch kernel; when the batch fails, case by case (None: failed)."""
-    from smoothride.simulation import simulate_batch
-
-    if not cars:
-        return []
-    try:
-        with np.errstate(over="raise", invalid="ignore"):
-            return simulate_batch(cars, road, duration, solver)
-    except CANDIDATE_ERRORS:
-        out: list[Summary | None] = []
-        for c in cars:
-            try:
-                out.extend(simulate_batch([c], road, duration, solver))
-            except CANDIDATE_ERRORS:
-                out.append(None)
-        return out

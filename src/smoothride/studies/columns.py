@@ -22,13 +22,13 @@ from functools import lru_cache
 
 import numpy as np
 
-from smoothride.dampers import InertialValveDamper, OrificeDamper
+from smoothride.dampers import BlowOff, InertialValveDamper, OrificeDamper
 from smoothride.design import equations as eq
 from smoothride.design.procedure import retune_valve
 from smoothride.design.sizing import valve_sizing
 from smoothride.errors import ConfigError, ParameterError
 from smoothride.response import Summary
-from smoothride.studies.spec import PARAMETERS
+from smoothride.studies.spec import COLUMN_PARAMETERS, EXTRA_PARAMETERS, PARAMETERS
 from smoothride.units import INCH, quantity
 from smoothride.vehicles import QuarterCar
 
@@ -78,16 +78,20 @@ def apply(car: QuarterCar, names, row, raw: dict) -> QuarterCar:
 
     With ``base.valve_travel = "needed"`` the valve is re-tuned as the thesis's program sizes it
     (:func:`smoothride.design.procedure.retune_valve`: r_max = A2/omega_n^2, eqs. 2.15-2.17);
-    with ``"fixed"`` only K and C follow from omega_n and zeta (eq. 2.8) and r_max is kept.
+    with ``"fixed"`` only K and C follow from omega_n and zeta (eq. 2.8) and r_max is kept.  The
+    fields of :data:`~smoothride.studies.spec.EXTRA_PARAMETERS` (not a study file's, but a
+    columnar table's and identification's) are set after that: the valve's travel and preload,
+    the orifice's rebound factor, Coulomb friction and blow-off (made, slope ratio 0.1, where the
+    damper has none).
 
     Parameters
     ----------
     car : QuarterCar
         The base car.
     names : tuple of str
-        The varied parameters, keys of :data:`smoothride.studies.spec.PARAMETERS`.
+        The varied parameters, keys of :data:`smoothride.studies.spec.COLUMN_PARAMETERS`.
     row : array_like
-        One case's values, in the SI unit :data:`~smoothride.studies.spec.PARAMETERS` gives each
+        One case's values, in the SI unit :data:`~smoothride.studies.spec.COLUMN_PARAMETERS` gives each
         name [kg, N/m, m^2, N s/m, N s^2/m^2, rad/s or -].
     raw : dict
         The study's tables as read from TOML (its ``[base]`` sizing options).
@@ -108,6 +112,46 @@ def apply(car: QuarterCar, names, row, raw: dict) -> QuarterCar:
 def _apply(car: QuarterCar, names, row, travel: str, design_step: float) -> QuarterCar:
     """:func:`apply` with the sizing options given (``travel``, ``design_step`` [m])."""
     values = dict(zip(names, (float(v) for v in row)))
+    extra = {k: values.pop(k) for k in list(values) if k in EXTRA_PARAMETERS}
+    if values or not extra:  # (a valve's K and C are derived anew from its frequency when sized)
+        car = _apply_study(car, values, travel, design_step)
+    return _apply_extra(car, extra) if extra else car
+
+
+def _apply_extra(car: QuarterCar, extra: dict) -> QuarterCar:
+    """``car`` with the fields of :data:`~smoothride.studies.spec.EXTRA_PARAMETERS` in ``extra``
+    set (SI): the valve's travel and preload, the orifice's rebound factor and Coulomb friction,
+    and its blow-off, made (slope ratio 0.1) where the damper has none."""
+    damper = car.damper
+    valved = damper if isinstance(damper, InertialValveDamper) else None
+    orifice = valved.orifice if valved is not None else damper
+    valve = valved.valve if valved is not None else None
+    if not isinstance(orifice, OrificeDamper):
+        raise ParameterError(f"{next(iter(extra))}: the damper has no orifice (a {type(damper).__name__})")
+    fields = {k.split(".", 1)[1]: v for k, v in extra.items() if k.startswith("damper.")}
+    if fields:
+        orifice = replace(orifice, **fields)
+    blow = {k.split(".", 1)[1]: v for k, v in extra.items() if k.startswith("blowoff.")}
+    if blow:
+        current = orifice.blowoff
+        if current is None:
+            if "pressure" not in blow:
+                raise ParameterError("blowoff.slope_ratio is set but the damper has no blow-off valve; set "
+                                     "blowoff.pressure too")
+            current = BlowOff(blow["pressure"])
+        orifice = replace(orifice, blowoff=replace(current, **blow))
+    valve_fields = {k.split(".", 1)[1]: v for k, v in extra.items() if k.startswith("valve.")}
+    if valve_fields:
+        if valve is None:
+            raise ParameterError(f"{next(iter(valve_fields))}: the damper has no valve")
+        valve = replace(valve, **valve_fields)
+    if valved is None or valve is None:
+        return car.with_damper(orifice)
+    return car.with_damper(InertialValveDamper(orifice, valve, valved.down_valve))
+
+
+def _apply_study(car: QuarterCar, values: dict, travel: str, design_step: float) -> QuarterCar:
+    """``car`` with the study parameters ``values`` (name -> SI value) set, sized as :func:`apply` says."""
     vehicle = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("vehicle.")}
     damper_fields = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("damper.")}
     valve_fields = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("valve.")}
@@ -134,6 +178,18 @@ def _apply(car: QuarterCar, names, row, travel: str, design_step: float) -> Quar
     spring_rate, damping = eq.valve_spring_and_damping(mass, wn, zeta)
     valve = replace(valve, mass=mass, spring_rate=spring_rate, damping=damping, max_area=ratio * orifice.orifice_area)
     return car.with_damper(InertialValveDamper(orifice, valve, damper.down_valve))
+
+
+#: the slope ratio of a blow-off valve made where the damper has none
+_DEFAULT_SLOPE_RATIO = BlowOff.__dataclass_fields__["slope_ratio"].default
+
+
+@dataclass(frozen=True)
+class _BlowOffColumns:
+    """A blow-off valve's fields as columns, where the packing reads a :class:`~smoothride.dampers.BlowOff`."""
+
+    pressure: np.ndarray
+    slope_ratio: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -167,7 +223,7 @@ def parameter_columns(table) -> dict[str, np.ndarray]:
     Parameters
     ----------
     table : mapping or pandas.DataFrame
-        Keys of :data:`smoothride.studies.spec.PARAMETERS` -> 1-D columns [each name's SI unit].
+        Keys of :data:`smoothride.studies.spec.COLUMN_PARAMETERS` -> 1-D columns [each name's SI unit].
 
     Returns
     -------
@@ -182,8 +238,8 @@ def parameter_columns(table) -> dict[str, np.ndarray]:
     names = list(table.columns) if hasattr(table, "columns") else list(table)
     out = {}
     for name in names:
-        if name not in PARAMETERS:
-            raise ParameterError(f"column {name!r} is not a study parameter; one of {', '.join(PARAMETERS)}")
+        if name not in COLUMN_PARAMETERS:
+            raise ParameterError(f"column {name!r} is not a study parameter; one of {', '.join(COLUMN_PARAMETERS)}")
         column = np.asarray(table[name], dtype=float)
         if column.ndim != 1:
             raise ParameterError(f"column {name!r} must be 1-D, got shape {column.shape}")
@@ -203,7 +259,7 @@ def pack_columns(car: QuarterCar, table, road, *, valve_travel: str = "needed",
     car : QuarterCar
         The base car.
     table : mapping or pandas.DataFrame
-        Parameter name (:data:`~smoothride.studies.spec.PARAMETERS`) -> column [its SI unit].
+        Parameter name (:data:`~smoothride.studies.spec.COLUMN_PARAMETERS`) -> column [its SI unit].
     road : road input
         What every wheel meets.
     valve_travel : {"needed", "fixed"}
@@ -222,7 +278,7 @@ def pack_columns(car: QuarterCar, table, road, *, valve_travel: str = "needed",
     n = next(iter(columns.values())).size if columns else 0
     row, rt, rz = pack(car, road)
     params = np.tile(row, (n, 1))
-    parts: dict[str, dict] = {"vehicle": {}, "damper": {}, "valve": {}}
+    parts: dict[str, dict] = {"vehicle": {}, "damper": {}, "valve": {}, "blowoff": {}}
     for name, column in columns.items():
         part, field = name.split(".", 1)
         parts[part][field] = column
@@ -243,36 +299,32 @@ def pack_columns(car: QuarterCar, table, road, *, valve_travel: str = "needed",
             check(value)
         for field, value in orifice.items():
             check(value, strict=field in ("piston_area", "orifice_area"))
+        if parts["blowoff"]:
+            # without a blow-off of the car's own and no pressure column the pressure is NaN: held back
+            # for apply, which says why it refuses
+            record = (damper.orifice if isinstance(damper, InertialValveDamper) else damper).blowoff
+            blowoff = _BlowOffColumns(parts["blowoff"].get("pressure", getattr(record, "pressure", math.nan)),
+                                      parts["blowoff"].get("slope_ratio", getattr(record, "slope_ratio",
+                                                                                  _DEFAULT_SLOPE_RATIO)))
+            check(blowoff.pressure)
+            check(blowoff.slope_ratio, strict=False, high=1.0)
+            orifice = orifice | {"blowoff": blowoff}
         if vehicle:
             write_columns(params, car, vehicle=vehicle)
         travel = np.full(n, math.nan)
         if isinstance(damper, InertialValveDamper):
-            base = damper.valve
             fields = parts["valve"]
-            mass = fields.get("mass", base.mass)
-            wn = fields.get("natural_frequency", base.natural_frequency)
-            zeta = fields.get("damping_ratio", base.damping_ratio)
-            ratio = fields.get("area_ratio", base.max_area / damper.orifice.orifice_area)
-            check(mass)
-            check(wn)
-            check(zeta, strict=False, high=eq.MAX_DAMPING_RATIO)
-            max_area = ratio * orifice.get("orifice_area", damper.orifice.orifice_area)
-            valve: dict = {"mass": mass, "max_area": max_area}
-            if valve_travel == "needed":  # retune_valve's sizing (eqs. 2.15-2.17), on the columns
-                a2 = eq.design_step_acceleration(vehicle.get("tire_rate", car.tire_rate),
-                                                 vehicle.get("unsprung_mass", car.unsprung_mass), design_step)
-                spring_rate, damping, max_opening = valve_sizing(wn, design_acceleration=a2, mass=mass,
-                                                                 damping_ratio=zeta)
-                valve |= {"max_opening": max_opening, "preload_force": None}
-            elif valve_travel == "fixed":
-                spring_rate, damping = eq.valve_spring_and_damping(mass, wn, zeta)
-                max_opening = base.max_opening
-            else:
-                raise ConfigError(f"base.valve_travel = {valve_travel!r} must be 'needed' or 'fixed'")
-            valve |= {"spring_rate": spring_rate, "damping": damping}
-            check(spring_rate)
-            check(damping, strict=False)
-            check(max_area)
+            valve: dict = {}
+            max_opening: object = damper.valve.max_opening
+            if any(name in PARAMETERS for name in columns):  # a study's parameters size the valve as apply does
+                valve, max_opening = _sized_valve_columns(car, damper, fields, vehicle, orifice, valve_travel,
+                                                          design_step, check)
+            if "max_opening" in fields:  # the valve's own travel and preload, set after its sizing (as apply sets them)
+                max_opening = fields["max_opening"]
+                valve["max_opening"] = max_opening
+            if "preload_force" in fields:
+                valve["preload_force"] = fields["preload_force"]
+                check(fields["preload_force"], low=-math.inf, strict=False)
             check(max_opening)
             travel[:] = max_opening
             write_columns(params, car, orifice=orifice, valve=valve)
@@ -282,6 +334,38 @@ def pack_columns(car: QuarterCar, table, road, *, valve_travel: str = "needed",
         finite = np.isfinite(row)
         valid &= np.isfinite(params[:, finite]).all(axis=1)
     return PackedCases(params, rt, rz, travel, valid)
+
+
+def _sized_valve_columns(car: QuarterCar, damper: InertialValveDamper, fields: dict, vehicle: dict, orifice: dict,
+                         valve_travel: str, design_step: float, check) -> tuple[dict, object]:
+    """The valve's fields sized from a study's columns as :func:`apply` sizes one (eq. 2.8; with
+    ``"needed"`` eqs. 2.15-2.17), each screened by ``check``, and its travel r_max [m]; ``damper``
+    is ``car``'s."""
+    base = damper.valve
+    mass = fields.get("mass", base.mass)
+    wn = fields.get("natural_frequency", base.natural_frequency)
+    zeta = fields.get("damping_ratio", base.damping_ratio)
+    ratio = fields.get("area_ratio", base.max_area / damper.orifice.orifice_area)
+    check(mass)
+    check(wn)
+    check(zeta, strict=False, high=eq.MAX_DAMPING_RATIO)
+    max_area = ratio * orifice.get("orifice_area", damper.orifice.orifice_area)
+    valve: dict = {"mass": mass, "max_area": max_area}
+    if valve_travel == "needed":  # retune_valve's sizing (eqs. 2.15-2.17), on the columns
+        a2 = eq.design_step_acceleration(vehicle.get("tire_rate", car.tire_rate),
+                                         vehicle.get("unsprung_mass", car.unsprung_mass), design_step)
+        spring_rate, damping, max_opening = valve_sizing(wn, design_acceleration=a2, mass=mass, damping_ratio=zeta)
+        valve |= {"max_opening": max_opening, "preload_force": None}
+    elif valve_travel == "fixed":
+        spring_rate, damping = eq.valve_spring_and_damping(mass, wn, zeta)
+        max_opening = base.max_opening
+    else:
+        raise ConfigError(f"base.valve_travel = {valve_travel!r} must be 'needed' or 'fixed'")
+    valve |= {"spring_rate": spring_rate, "damping": damping}
+    check(spring_rate)
+    check(damping, strict=False)
+    check(max_area)
+    return valve, max_opening
 
 
 def run_columns(car: QuarterCar, table, road, duration: float, *, valve_travel: str = "needed",
@@ -298,7 +382,7 @@ def run_columns(car: QuarterCar, table, road, duration: float, *, valve_travel: 
     car : QuarterCar
         The base car.
     table : mapping or pandas.DataFrame
-        Parameter name (:data:`~smoothride.studies.spec.PARAMETERS`) -> 1-D column [its SI unit].
+        Parameter name (:data:`~smoothride.studies.spec.COLUMN_PARAMETERS`) -> 1-D column [its SI unit].
     road : road input
         What every wheel meets.
     duration : float
@@ -538,5 +622,5 @@ def _reason(exc: BaseException) -> str:
 
 def _case(names, row) -> str:
     """The varied parameters of one case with their SI units, for a message."""
-    return ", ".join(f"{n} = {float(v):g} {PARAMETERS[n]}".replace(" dimensionless", "")
+    return ", ".join(f"{n} = {float(v):g} {COLUMN_PARAMETERS[n]}".replace(" dimensionless", "")
                      for n, v in zip(names, row))

@@ -85,6 +85,20 @@ PARAMETERS = {
     "valve.area_ratio": "dimensionless",
     "valve.mass": "kg",
 }
+#: record fields a columnar table (:func:`smoothride.studies.columns.run_columns`) may set beyond
+#: a study's parameters, which identification fits (a measurement can tell them): the valve's
+#: travel and preload, the orifice's rebound factor, Coulomb friction and blow-off valve: path ->
+#: SI unit
+EXTRA_PARAMETERS = {
+    "valve.max_opening": "m",
+    "valve.preload_force": "N",
+    "damper.rebound_factor": "dimensionless",
+    "damper.coulomb_friction": "N",
+    "blowoff.pressure": "Pa",
+    "blowoff.slope_ratio": "dimensionless",
+}
+#: every name a columnar table may hold: path -> SI unit
+COLUMN_PARAMETERS = {**PARAMETERS, **EXTRA_PARAMETERS}
 SUMMARY_FIELDS = tuple(Summary.UNITS)
 #: comfort metrics a study may keep (need a full time history per case: slower)
 COMFORT_FIELDS = ("weighted_rms", "vibration_dose_value", "maximum_transient_vibration_value", "crest_factor",

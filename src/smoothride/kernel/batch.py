@@ -324,7 +324,9 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
         else:
             n_events = _plain_step(w, rt, rz, piecewise, road_kind)
         if n_events > 0:
-            for l in range(LANES):
+            # the spare lanes' events are left alone: such a lane keeps its step's start (it repeats a
+            # real case, and its metrics are never read), so a small batch pays no scalar event steps for it
+            for l in range(n_real):
                 if w[_W_EV * LANES + l] != 0.0:
                     c = cases[min(l, n_real - 1)]
                     _lane_get(w, l, s, k1, m)

@@ -57,6 +57,24 @@ def _without_timing(d: dict) -> dict:
 # --------------------------------------------------------------------------- the filter
 
 
+def test_the_screen_runs_the_sweeps_cars_as_columns_as_simulate_batch_runs_them(car):
+    """Each concept's cars packed once, each seed's road written into their rows: the screen's
+    proxies equal, to the bit, those of simulate_batch's summaries averaged over the seeds."""
+    from smoothride.benchmark.measures import PROXY_FIELDS, proxies_of
+    from smoothride.benchmark.tuning import screen, sobol_points, sweep_cars
+    from smoothride.simulation import simulate_batch
+
+    road_case = RoadCase("iso8608:C", "iso8608:C", 80 * KM_H, 0.4, (0, 1))
+    for name in ("skyhook", "inertial_valve", "inerter_series"):
+        concept = concept_of(car, name)
+        _, cars = sweep_cars(car, concept, sobol_points(len(concept.parameters), 3, 0))
+        expected = np.zeros((len(cars), 3))
+        for seed in road_case.seeds:
+            summaries = simulate_batch(cars, road_case.road(seed), road_case.duration)
+            expected += proxies_of({f: [getattr(s, f) for s in summaries] for f in PROXY_FIELDS}, car)
+        np.testing.assert_array_equal(screen(cars, road_case), expected / 2)
+
+
 def test_non_dominated_keeps_exactly_the_pareto_set():
     f = np.array([[1, 5], [2, 2], [3, 1], [3, 3], [2, 2], [5, 5], [np.nan, 0.0], [np.inf, 0.0]])
     assert non_dominated(f).tolist() == [True, True, True, False, True, False, False, False]

@@ -1,6 +1,6 @@
 """What the benchmark measures on a run: comfort, road holding, travel, energy, and switching jerk.
 
-Two sources, one meaning: the batch kernel's summaries (:func:`batch_proxies`: metrics only, no
+Two sources, one meaning: the batch kernel's summary columns (:func:`proxies_of`: metrics only, no
 histories; the tuning sweep's screen) and a run's time histories (:func:`run_measures`: ISO 2631-1
 a_w and VDV need the Wk-filtered acceleration, the r.m.s. tyre load and travel need the samples).
 The batch kernel equals the single run to the bit, so the measures both give agree exactly.
@@ -124,15 +124,20 @@ def mean_and_spread(runs: list[Measures]) -> tuple[Measures, Measures]:
 PROXIES = ("rms_acceleration", "peak_tire_load_ratio", "peak_travel")
 
 
-def batch_proxies(summaries, car) -> np.ndarray:
+#: the batch kernel's summary fields the proxies come from (:func:`proxies_of`)
+PROXY_FIELDS = ("rms_acceleration", "peak_dynamic_tire_force", "peak_suspension_travel")
+
+
+def proxies_of(columns: dict, car) -> np.ndarray:
     """The batch kernel's screening measures of each case: r.m.s. body acceleration [m/s^2] (a_w's
     unweighted cousin), peak dynamic tyre load over the static load [-] (the batch kernel keeps no
     r.m.s. tyre load) and peak travel [m].
 
     Parameters
     ----------
-    summaries : list of Summary
-        :func:`smoothride.simulation.simulate_batch`'s results.
+    columns : dict of str to ndarray
+        Summary columns of the cases, at least :data:`PROXY_FIELDS` [m/s^2, N, m]
+        (:func:`smoothride.studies.columns.run_rows`).
     car : QuarterCar
         Any of the cars (they share the static tyre load).
 
@@ -142,8 +147,9 @@ def batch_proxies(summaries, car) -> np.ndarray:
         Shape (n, 3), columns :data:`PROXIES` [m/s^2, -, m].
     """
     load = car.static_tire_load
-    return np.array([[s.rms_acceleration, s.peak_dynamic_tire_force / load, s.peak_suspension_travel]
-                     for s in summaries], dtype=float).reshape(len(summaries), 3)
+    return np.column_stack([np.asarray(columns["rms_acceleration"], dtype=float),
+                            np.asarray(columns["peak_dynamic_tire_force"], dtype=float) / load,
+                            np.asarray(columns["peak_suspension_travel"], dtype=float)])
 
 
 def finite_or_inf(values: np.ndarray) -> np.ndarray:

@@ -5,9 +5,9 @@ One tuning job per concept (:func:`tune_concept`, a plain function of a picklabl
 :class:`TuningJob`, so an executor can send it anywhere):
 
 1. a scrambled Sobol sample of the concept's parameter box (:mod:`scipy.stats.qmc`), log-scaled;
-2. every point on every road and seed in one :func:`smoothride.simulation.simulate_batch` call
-   each, screened by r.m.s. acceleration, peak tyre load and peak travel
-   (:func:`~smoothride.benchmark.measures.batch_proxies`);
+2. every point on every road and seed in one batch-kernel call each, the points packed once
+   (:func:`screen`), screened by r.m.s. acceleration, peak tyre load and peak travel
+   (:func:`~smoothride.benchmark.measures.proxies_of`);
 3. on each road, the non-dominated layers of the points within the travel limit, up to
    ``candidates`` of them, simulated again with their histories on every seed
    (:func:`~smoothride.benchmark.measures.run_measures`: a_w, VDV, r.m.s. tyre load);
@@ -29,10 +29,11 @@ import numpy as np
 
 from smoothride.benchmark.concepts import benchmark_concepts
 from smoothride.benchmark.measures import (
+    PROXY_FIELDS,
     Measures,
-    batch_proxies,
     finite_or_inf,
     mean_and_spread,
+    proxies_of,
     run_measures,
 )
 from smoothride.benchmark.roads import RoadCase
@@ -333,6 +334,11 @@ def sweep_cars(car: QuarterCar, concept, u: np.ndarray) -> tuple[list[dict], lis
 def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
     """The batch kernel's proxies of ``cars`` on ``road_case``, averaged over its seeds.
 
+    The cars are packed once and each seed's road written into their rows, which then run as
+    columns (:func:`smoothride.studies.columns.run_rows`), with no car or summary object per case
+    and road: the same metrics, to the bit, as :func:`smoothride.simulation.simulate_batch` of
+    the cars.
+
     Parameters
     ----------
     cars : list of QuarterCar
@@ -345,11 +351,18 @@ def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
     ndarray
         Shape (n, 3): r.m.s. acceleration [m/s^2], peak tyre load ratio [-], peak travel [m].
     """
-    from smoothride.simulation import simulate_batch
+    from smoothride.solvers.packing import cars_params, road_params
+    from smoothride.studies.columns import PackedCases, run_rows
 
+    rows = cars_params(cars)
+    travel = np.array([getattr(getattr(c.damper, "valve", None), "max_opening", math.nan) for c in cars])
     total = np.zeros((len(cars), 3))
     for seed in road_case.seeds:
-        total += batch_proxies(simulate_batch(cars, road_case.road(seed), road_case.duration), cars[0])
+        road = road_case.road(seed)
+        road_times, road_heights = road_params(rows, road)
+        values = run_rows(PackedCases(rows, road_times, road_heights, travel, np.ones(len(cars), dtype=bool)), road,
+                          road_case.duration, metrics=PROXY_FIELDS)
+        total += proxies_of(values, cars[0])
     return total / len(road_case.seeds)
 
 

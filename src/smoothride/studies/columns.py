@@ -490,8 +490,6 @@ def run_fields(car: QuarterCar, road, duration: float, *, vehicle: dict | None =
     FloatingPointError
         Where an entry or the run overflows (as :func:`smoothride.simulation.simulate_batch` raises).
     """
-    from smoothride.simulation import _check_run
-    from smoothride.solvers.notice import announce_compiling
     from smoothride.solvers.packing import pack, write_columns
 
     given = {**(vehicle or {}), **(orifice or {}), **(valve or {})}
@@ -499,12 +497,6 @@ def run_fields(car: QuarterCar, road, duration: float, *, vehicle: dict | None =
     if len(sizes) != 1:
         raise ParameterError(f"run_fields needs columns of one length, got {sorted(sizes) or 'none'}")
     n = sizes.pop()
-    metrics = tuple(Summary.UNITS) if metrics is None else tuple(metrics)
-    unknown = sorted(set(metrics) - set(Summary.UNITS))
-    if unknown:
-        raise ParameterError(f"metric {unknown[0]!r} is not a summary field; one of {', '.join(Summary.UNITS)}")
-    duration = _check_run(road, duration)
-    announce_compiling()
     row, rt, rz = pack(car, road)
     params = np.tile(row, (n, 1))
     with np.errstate(over="raise"):
@@ -513,11 +505,60 @@ def run_fields(car: QuarterCar, road, duration: float, *, vehicle: dict | None =
     travel = np.full(n, math.nan)
     if isinstance(damper, InertialValveDamper):
         travel[:] = (valve or {}).get("max_opening", damper.valve.max_opening)
-    values, ran = _run_packed(PackedCases(params, rt, rz, travel, np.ones(n, dtype=bool)), np.arange(n), road,
-                              duration, solver)
+    return run_rows(PackedCases(params, rt, rz, travel, np.ones(n, dtype=bool)), road, duration, solver=solver,
+                    metrics=metrics)
+
+
+def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics=None) -> dict[str, np.ndarray]:
+    """Summary metrics of packed rows on the batch kernel: the columnar entry's last step.
+
+    The rows are cases packed by the caller (:func:`run_fields` writes fields into one car's
+    row; the benchmark packs each concept's cars once, :func:`smoothride.solvers.packing.cars_params`,
+    and writes each road into the rows, :func:`smoothride.solvers.packing.road_params`), and each
+    case's metrics equal, to the bit, those :func:`smoothride.simulation.simulate_batch` gives the
+    car of its row.  ``packed.valid`` is not read: every row runs.
+
+    Parameters
+    ----------
+    packed : PackedCases
+        The rows, the road's samples and each case's valve travel (NaN without a valve).
+    road : road input
+        The road written into the rows.
+    duration : float
+        Simulated time [s].
+    solver : RK4 or None
+        Its ``dt`` for every case; ``None``: each case's default step.
+    metrics : sequence of str or None
+        The :class:`~smoothride.response.Summary` fields to return; ``None``: all.
+
+    Returns
+    -------
+    dict of str to ndarray
+        Each metric's column [its unit in ``Summary.UNITS``; ``liftoff`` 0 or 1], one entry per row.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown metric, or a case whose step is not stable.
+    FloatingPointError
+        Where the run overflows (as :func:`smoothride.simulation.simulate_batch` raises).
+    """
+    from smoothride.simulation import _check_run
+    from smoothride.solvers.notice import announce_compiling
+
+    metrics = tuple(Summary.UNITS) if metrics is None else tuple(metrics)
+    unknown = sorted(set(metrics) - set(Summary.UNITS))
+    if unknown:
+        raise ParameterError(f"metric {unknown[0]!r} is not a summary field; one of {', '.join(Summary.UNITS)}")
+    duration = _check_run(road, duration)
+    announce_compiling()
+    n = packed.params.shape[0]
+    if n == 0:
+        return {m: np.empty(0) for m in metrics}
+    values, ran = _run_packed(packed, np.arange(n), road, duration, solver)
     if ran.size < n:
         first = int(np.setdiff1d(np.arange(n), ran)[0])
-        raise ParameterError(f"run_fields: the step of case {first} is not stable ({n - ran.size} such cases)")
+        raise ParameterError(f"the step of case {first} is not stable ({n - ran.size} such cases)")
     return {m: values[m] for m in metrics}
 
 

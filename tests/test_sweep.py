@@ -205,17 +205,16 @@ def test_each_chunk_holds_the_rows_of_the_whole_draw(method):
     np.testing.assert_array_equal(np.vstack([rows for _, rows in chunks]), expected)
 
 
-def test_a_sobol_study_of_ten_million_cases_takes_no_memory_for_its_table():
-    """Sobol rows are drawn a chunk at a time: parsing 10^7 cases and making a chunk allocate
-    kilobytes, not the 160 MB of the whole table (a Latin hypercube keeps its strata)."""
+def _last_chunk_traced(method: str, n: int):
+    """A study of ``n`` samples of two parameters by ``method``, parsed and its last chunk made
+    under tracemalloc (what they import imported before): the study, the chunk and the peak [B]."""
     import tracemalloc
 
     raw = {"study": {"chunk_size": 5000, "seed": 1}, "base": {"preset": 1},
-           "sample": {"method": "sobol", "n": 10_000_000, "vehicle.sprung_mass": {"range": ["400 kg", "600 kg"]},
+           "sample": {"method": method, "n": n, "vehicle.sprung_mass": {"range": ["400 kg", "600 kg"]},
                       "valve.natural_frequency": {"range": ["40 rad/s", "90 rad/s"]}},
            "metrics": {"keep": ["max_jerk"]}}
-    small = parse_study({**raw, "sample": {**raw["sample"], "n": 8}})  # what it imports, imported untraced
-    small.chunk(0)
+    parse_study({**raw, "sample": {**raw["sample"], "n": 8}}).chunk(0)
     tracemalloc.start()
     try:
         study = parse_study(raw)
@@ -223,6 +222,13 @@ def test_a_sobol_study_of_ten_million_cases_takes_no_memory_for_its_table():
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
+    return study, cases, rows, peak
+
+
+def test_a_sobol_study_of_ten_million_cases_takes_no_memory_for_its_table():
+    """Sobol rows are drawn a chunk at a time: parsing 10^7 cases and making a chunk allocate
+    kilobytes, not the 160 MB of the whole table (a Latin hypercube keeps its strata)."""
+    study, cases, rows, peak = _last_chunk_traced("sobol", 10_000_000)
     assert study.n_cases == 10_000_000 and rows.shape == (5000, 2) and cases[-1] == 9_999_999
     assert peak < 5e6, peak
 
@@ -246,21 +252,7 @@ def test_a_latin_hypercubes_strata_and_chunks_are_scipys_draw(dimension, n, seed
 def test_a_latin_hypercube_study_holds_its_strata_only():
     """Parsing a Latin hypercube of 10^6 samples of two parameters and making its last chunk
     allocates its strata (8 MB) and a chunk, not the whole draw and scipy's temporaries (48 MB)."""
-    import tracemalloc
-
-    raw = {"study": {"chunk_size": 5000, "seed": 1}, "base": {"preset": 1},
-           "sample": {"method": "lhs", "n": 1_000_000, "vehicle.sprung_mass": {"range": ["400 kg", "600 kg"]},
-                      "valve.natural_frequency": {"range": ["40 rad/s", "90 rad/s"]}},
-           "metrics": {"keep": ["max_jerk"]}}
-    small = parse_study({**raw, "sample": {**raw["sample"], "n": 8}})  # what it imports, imported untraced
-    small.chunk(0)
-    tracemalloc.start()
-    try:
-        study = parse_study(raw)
-        cases, rows = study.chunk(study.n_chunks - 1)
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
+    _, cases, rows, peak = _last_chunk_traced("lhs", 1_000_000)
     assert rows.shape == (5000, 2) and cases[-1] == 999_999
     assert peak < 16e6, peak
 

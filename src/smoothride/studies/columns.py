@@ -412,10 +412,7 @@ def run_columns(car: QuarterCar, table, road, duration: float, *, valve_travel: 
     columns = parameter_columns(table)
     names = tuple(columns)
     n = next(iter(columns.values())).size if columns else 0
-    metrics = tuple(Summary.UNITS) if metrics is None else tuple(metrics)
-    unknown = sorted(set(metrics) - set(Summary.UNITS))
-    if unknown:
-        raise ParameterError(f"metric {unknown[0]!r} is not a summary field; one of {', '.join(Summary.UNITS)}")
+    metrics = _metric_names(metrics)
     duration = _check_run(road, duration)
     announce_compiling()
     out = {m: np.full(n, math.nan) for m in metrics}
@@ -546,10 +543,7 @@ def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics
     from smoothride.simulation import _check_run
     from smoothride.solvers.notice import announce_compiling
 
-    metrics = tuple(Summary.UNITS) if metrics is None else tuple(metrics)
-    unknown = sorted(set(metrics) - set(Summary.UNITS))
-    if unknown:
-        raise ParameterError(f"metric {unknown[0]!r} is not a summary field; one of {', '.join(Summary.UNITS)}")
+    metrics = _metric_names(metrics)
     duration = _check_run(road, duration)
     announce_compiling()
     n = packed.params.shape[0]
@@ -560,6 +554,15 @@ def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics
         first = int(np.setdiff1d(np.arange(n), ran)[0])
         raise ParameterError(f"the step of case {first} is not stable ({n - ran.size} such cases)")
     return {m: values[m] for m in metrics}
+
+
+def _metric_names(metrics) -> tuple[str, ...]:
+    """The summary fields asked for (``None``: all), checked by name."""
+    metrics = tuple(Summary.UNITS) if metrics is None else tuple(metrics)
+    unknown = sorted(set(metrics) - set(Summary.UNITS))
+    if unknown:
+        raise ParameterError(f"metric {unknown[0]!r} is not a summary field; one of {', '.join(Summary.UNITS)}")
+    return metrics
 
 
 def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, solver):

@@ -147,13 +147,27 @@ def peak_gflops(cores: int, doubles_per_vector: int, mhz: float, fma_units: int 
 
 
 def measured_peak_gflops(cores: int, seconds: float = 0.3, rounds: int = 3) -> tuple[float, float]:
-    """The double-precision rate [GFLOP/s] of a loop of nothing but independent FMAs on L1 data,
-    on one core and on ``cores`` cores at once (best of ``rounds``, each about ``seconds`` long).
+    """The double-precision rate of a loop of nothing but independent FMAs on L1 data, on one
+    core and on ``cores`` cores at once (best of ``rounds``, each about ``seconds`` long).
 
     What this machine delivers to compiled code, beside :func:`peak_gflops`' data-sheet figure: a
     virtual machine's cores may share physical cores (hyper-threads) or be shared with other
     guests, and a core may run AVX-512 at a lower clock.  64 accumulators (8 chains of 512-bit
     FMAs, 16 of 256-bit) cover the FMA units' latency.
+
+    Parameters
+    ----------
+    cores : int
+        Cores to run on at once (at most numba's thread count) [-].
+    seconds : float
+        Length of each round [s].
+    rounds : int
+        Rounds of each measurement, the best kept [-].
+
+    Returns
+    -------
+    one_core, all_cores : float
+        GFLOP/s on one core and on ``cores`` [GFLOP/s].
     """
     import time
 
@@ -190,7 +204,7 @@ def measured_peak_gflops(cores: int, seconds: float = 0.3, rounds: int = 3) -> t
         n *= 4
     n = int(n * seconds / max(time.perf_counter() - t, 1e-9))
     rates = []
-    for jobs in (1, cores):
+    for jobs in (1, min(cores, numba.config.NUMBA_NUM_THREADS)):
         numba.set_num_threads(jobs)
         best = 0.0
         for _ in range(rounds):

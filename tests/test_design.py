@@ -151,6 +151,12 @@ def test_optimizer_beats_eq_2_14_and_respects_constraints(thesis_design):
     assert opt.design.valve.preload_force >= opt.design.valve.mass * 9.80665 * (1 - 1e-9)  # eq. 2.18
 
 
+@pytest.mark.parametrize("travel", [-0.01, 0.0, math.nan])
+def test_optimizer_refuses_a_travel_that_is_not_positive(thesis_design, travel):
+    with pytest.raises(sr.errors.ParameterError, match="travel"):
+        optimize_design(thesis_design, travel=travel, maxiter=1, popsize=2)
+
+
 def _cli(*args):
     proc = run_cli(*args)
     assert proc.exit_code == 0, proc.stderr

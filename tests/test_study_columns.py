@@ -125,7 +125,7 @@ def test_run_fields_refuses_columns_of_different_lengths_and_unknown_metrics():
         run_fields(base, ROAD, 0.1, vehicle={"sprung_mass": np.ones(3)}, valve={"mass": np.ones(2)})
     with pytest.raises(sr.errors.ParameterError, match="'peak' is not a summary field"):
         run_fields(base, ROAD, 0.1, vehicle={"sprung_mass": np.full(2, 300.0)}, metrics=("peak",))
-    with pytest.raises(sr.errors.ParameterError, match="is not stable"):
+    with pytest.raises(sr.StepTooLargeError, match=r"dt = 0\.05 s is too large for case 0"):
         run_fields(base, ROAD, 0.1, vehicle={"sprung_mass": np.full(2, 300.0)}, solver=sr.RK4(dt=0.05))
 
 

@@ -247,6 +247,8 @@ def test_a_latin_hypercubes_strata_and_chunks_are_scipys_draw(dimension, n, seed
     edges = sorted({0, n, *np.random.default_rng(0).integers(0, n + 1, 4).tolist()})
     chunks = [lhs_rows(strata, seed, lo, hi) for lo, hi in itertools.pairwise(edges)]
     np.testing.assert_array_equal(np.vstack(chunks), draw)
+    # numpy integers, as a loop over np.arange gives them, are taken too
+    np.testing.assert_array_equal(lhs_rows(strata, np.int64(seed), np.int64(0), np.int64(n)), draw)
 
 
 def test_a_latin_hypercube_study_holds_its_strata_only():

@@ -260,10 +260,23 @@ def simulate_batch(cars, road, duration: float, solver: RK4 | None = None) -> li
     announce_compiling()
     met = fixed_step.run_batch(cars, road, duration, solver)
     with cyclic_gc_paused():
-        travel = np.array([_valve_travel(car) for car in cars], dtype=float)  # None -> NaN
+        travel = np.array([valve_travel(car) for car in cars], dtype=float)  # None -> NaN
         return Summary.many_from_metrics(met, road.final_height, travel)
 
 
-def _valve_travel(car: QuarterCar) -> float | None:
+def valve_travel(car: QuarterCar) -> float | None:
+    """The travel r_max of ``car``'s (upward) valve [m], None without one (the summaries' valve
+    opening fraction is taken of it).
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The car.
+
+    Returns
+    -------
+    float or None
+        r_max [m].
+    """
     valve = getattr(car.damper, "valve", None)
     return valve.max_opening if valve is not None else None

@@ -351,11 +351,12 @@ def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
     ndarray
         Shape (n, 3): r.m.s. acceleration [m/s^2], peak tyre load ratio [-], peak travel [m].
     """
+    from smoothride.simulation import valve_travel
     from smoothride.solvers.packing import cars_params, road_params
     from smoothride.studies.columns import PackedCases, run_rows
 
     rows = cars_params(cars)
-    travel = np.array([getattr(getattr(c.damper, "valve", None), "max_opening", math.nan) for c in cars])
+    travel = np.array([valve_travel(c) for c in cars], dtype=float)  # None -> NaN
     total = np.zeros((len(cars), 3))
     for seed in road_case.seeds:
         road = road_case.road(seed)

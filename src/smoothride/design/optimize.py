@@ -24,6 +24,7 @@ from smoothride.design.sizing import sized_valve, travel_sizing
 from smoothride.roads import Sine, Step
 from smoothride.simulation import simulate_batch
 from smoothride.studies.columns import run_fields
+from smoothride.validation import positive
 from smoothride.vehicles import QuarterCar
 
 #: overshoot tolerance of the thesis's Figure 9 study [%]
@@ -140,6 +141,8 @@ def optimize_design(base: ValveDesign, *, travel: float | None = None, seed: int
     from scipy.optimize import differential_evolution
 
     start = time.perf_counter()
+    if travel is not None:  # checked here: the candidates' columns are not (sized_valve checked each car)
+        travel = positive("travel", travel, "m")
     car: QuarterCar = base.car
     reference_car = car.with_damper(base.reference)
     step = Step(base.design_step)

@@ -316,10 +316,10 @@ def with_parameters(car, names, values):
     """``car`` with the parameters ``names`` set to ``values`` (SI).
 
     :func:`smoothride.studies.columns.apply` with the valve's travel held (``valve_travel =
-    "fixed"``: K and C follow from M, omega_n and zeta; Av_max from the area ratio); then the
-    travel and preload of the valve, the orifice's rebound factor, Coulomb friction and blow-off
-    (:data:`smoothride.studies.spec.EXTRA_PARAMETERS`), a blow-off made (slope ratio 0.1) where
-    the damper has none.
+    "fixed"``: K and C follow from M, omega_n and zeta; Av_max from the area ratio), which also
+    sets the fields of :data:`smoothride.studies.spec.EXTRA_PARAMETERS` (the valve's travel and
+    preload, the orifice's rebound factor, Coulomb friction and blow-off, made with slope ratio
+    0.1 where the damper has none).
 
     Parameters
     ----------

@@ -26,7 +26,7 @@ from smoothride.dampers import BlowOff, InertialValveDamper, OrificeDamper
 from smoothride.design import equations as eq
 from smoothride.design.procedure import retune_valve
 from smoothride.design.sizing import valve_sizing
-from smoothride.errors import ConfigError, ParameterError
+from smoothride.errors import ConfigError, ParameterError, StepTooLargeError
 from smoothride.response import Summary
 from smoothride.studies.spec import COLUMN_PARAMETERS, EXTRA_PARAMETERS, PARAMETERS
 from smoothride.units import INCH, quantity
@@ -424,7 +424,8 @@ def run_columns(car: QuarterCar, table, road, duration: float, *, valve_travel: 
         packed = pack_columns(car, sub, road, valve_travel=valve_travel, design_step=design_step)
         rows = np.flatnonzero(packed.valid)
         try:
-            values, ran = _run_packed(packed, rows, road, duration, solver)
+            with np.errstate(over="raise"):  # an overflow is an error: its chunk goes case by case
+                values, ran = _run_packed(packed, rows, road, duration, solver)
         except Exception:  # noqa: BLE001 - the batch failed: its cases go one by one, as simulate_batch's
             values, ran = {}, np.zeros(0, dtype=int)
         done = np.zeros(part.stop - part.start, dtype=bool)
@@ -483,9 +484,10 @@ def run_fields(car: QuarterCar, road, duration: float, *, vehicle: dict | None =
     Raises
     ------
     ParameterError
-        For columns of different lengths, an unknown metric, or a case whose step is not stable.
-    FloatingPointError
-        Where an entry or the run overflows (as :func:`smoothride.simulation.simulate_batch` raises).
+        For columns of different lengths or an unknown metric.
+    StepTooLargeError
+        When the solver's step is too large for a case (as
+        :func:`smoothride.simulation.simulate_batch` raises).
     """
     from smoothride.solvers.packing import pack, write_columns
 
@@ -496,8 +498,7 @@ def run_fields(car: QuarterCar, road, duration: float, *, vehicle: dict | None =
     n = sizes.pop()
     row, rt, rz = pack(car, road)
     params = np.tile(row, (n, 1))
-    with np.errstate(over="raise"):
-        write_columns(params, car, vehicle=vehicle, orifice=orifice, valve=valve)
+    write_columns(params, car, vehicle=vehicle, orifice=orifice, valve=valve)
     damper = car.damper
     travel = np.full(n, math.nan)
     if isinstance(damper, InertialValveDamper):
@@ -536,9 +537,10 @@ def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics
     Raises
     ------
     ParameterError
-        For an unknown metric, or a case whose step is not stable.
-    FloatingPointError
-        Where the run overflows (as :func:`smoothride.simulation.simulate_batch` raises).
+        For an unknown metric.
+    StepTooLargeError
+        When the solver's step is too large for a case (as
+        :func:`smoothride.simulation.simulate_batch` raises).
     """
     from smoothride.simulation import _check_run
     from smoothride.solvers.notice import announce_compiling
@@ -552,7 +554,8 @@ def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics
     values, ran = _run_packed(packed, np.arange(n), road, duration, solver)
     if ran.size < n:
         first = int(np.setdiff1d(np.arange(n), ran)[0])
-        raise ParameterError(f"the step of case {first} is not stable ({n - ran.size} such cases)")
+        raise StepTooLargeError(f"time step dt = {solver.dt:g} s is too large for case {first} ({n - ran.size} "
+                                "such cases): RK4 would not be stable; take a smaller dt or each case's default")
     return {m: values[m] for m in metrics}
 
 
@@ -567,7 +570,7 @@ def _metric_names(metrics) -> tuple[str, ...]:
 
 def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, solver):
     """The summary columns of the packed ``rows`` whose step is stable, and those rows; raises
-    where :func:`smoothride.simulation.simulate_batch` would (an overflow is an error)."""
+    where :func:`smoothride.simulation.simulate_batch` would."""
     from smoothride.kernel.batch import integrate_batch
     from smoothride.solvers.modes import row_steps
     from smoothride.solvers.packing import rest_state
@@ -575,17 +578,16 @@ def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, so
 
     if not rows.size:
         return {}, rows
-    with np.errstate(over="raise"):
-        params = packed.params[rows]
-        dts, stable = row_steps(params, None if solver is None else solver.dt)
-        if not np.all(stable):  # refused by the step rule: case by case, which says why
-            rows, params, dts = rows[stable], params[stable], dts[stable]
-            if not rows.size:
-                return {}, rows
-        n_steps = step_counts(duration, dts)
-        s0 = np.tile(rest_state(), (rows.size, 1))
-        met = integrate_batch(s0, params, packed.road_times, packed.road_heights, 0.0, dts, n_steps)
-        values = Summary.columns_from_metrics(met, road.final_height, packed.valve_travel[rows])
+    params = packed.params[rows]
+    dts, stable = row_steps(params, None if solver is None else solver.dt)
+    if not np.all(stable):  # refused by the step rule: case by case, which says why
+        rows, params, dts = rows[stable], params[stable], dts[stable]
+        if not rows.size:
+            return {}, rows
+    n_steps = step_counts(duration, dts)
+    s0 = np.tile(rest_state(), (rows.size, 1))
+    met = integrate_batch(s0, params, packed.road_times, packed.road_heights, 0.0, dts, n_steps)
+    values = Summary.columns_from_metrics(met, road.final_height, packed.valve_travel[rows])
     values["liftoff"] = values["liftoff"].astype(float)
     return values, rows
 

@@ -17,11 +17,11 @@ from dataclasses import dataclass
 import numpy as np
 
 
-def _engine(method: str, dimension: int, seed: int):
-    """scipy's quasi-random engine of ``method`` ("sobol" or "lhs"), scrambled, seeded."""
+def _sobol(dimension: int, seed: int):
+    """scipy's scrambled Sobol engine, seeded."""
     from scipy.stats import qmc  # scipy.stats takes a while to import: only when a study samples
 
-    return (qmc.Sobol if method == "sobol" else qmc.LatinHypercube)(dimension, seed=seed)
+    return qmc.Sobol(dimension, seed=seed)
 
 
 def _draw(engine, n: int) -> np.ndarray:
@@ -34,8 +34,8 @@ def _draw(engine, n: int) -> np.ndarray:
 def _generator(seed: int, skipped: int) -> np.random.Generator:
     """``numpy.random.default_rng(seed)`` (scipy's engine's generator) after ``skipped`` doubles:
     each double is one 64-bit draw of its PCG64."""
-    bits = np.random.PCG64(seed)
-    bits.advance(skipped)
+    bits = np.random.PCG64(int(seed))
+    bits.advance(int(skipped))  # numpy integers are refused
     return np.random.Generator(bits)
 
 
@@ -75,7 +75,7 @@ def lhs_rows(strata: np.ndarray, seed: int, lo: int, hi: int) -> np.ndarray:
 
     Parameters
     ----------
-    strata : ndarray of int32
+    strata : ndarray of int32 or int64
         :func:`lhs_strata`'s strata, shape (dimension, n) [-].
     seed : int
         Its seed [-].
@@ -162,7 +162,7 @@ class CaseTable:
         if self.strata is not None:
             unit = lhs_rows(self.strata, self.seed, lo, hi)
         else:
-            engine = _engine(self.method, self.bounds.shape[0], self.seed)
+            engine = _sobol(self.bounds.shape[0], self.seed)
             if lo > 0:  # scipy's fast_forward(0) fails
                 engine.fast_forward(lo)
             unit = _draw(engine, hi - lo)

@@ -519,7 +519,7 @@ def check_study_size(spec, grid_names: tuple[str, ...], sample_names: tuple[str,
     # hypercube's strata (4-byte integers); a Sobol sequence is drawn a chunk at a time
     held = 3.0 * n_grid * max(len(grid_names), 1) * FLOAT_BYTES
     if sample_names and spec.sample.method == "lhs":
-        held += 4.0 * n_samples * len(sample_names)
+        held += (4.0 if n_samples < 2**31 else 8.0) * n_samples * len(sample_names)
     check_memory(held, f"the study's case table ({float(n_cases):.3g} cases x {n_params} parameters)",
                  "vary fewer values, use a coarser grid or fewer samples, or split the study into several")
     per_case = (2 * optimisation.points if optimisation is not None else 1) * CASE_BYTES

@@ -314,6 +314,28 @@ def test_batch_equals_single_runs():
             assert getattr(b, key) == value or (np.isnan(value) and np.isnan(getattr(b, key))), key
 
 
+@pytest.mark.parametrize("friction", [False, True], ids=["valve", "valve-and-friction"])
+@pytest.mark.parametrize("n", [1, 3, 4, 33])
+def test_small_batches_and_spare_lanes_equal_single_runs(n, friction):
+    """A batch of up to SCALAR_CASES cases steps each case alone; a larger one fills its last
+    block's spare lanes with a copy of its last case (without friction, without event steps):
+    either way every case's metrics are its single run's, to the bit, with valve events and
+    Coulomb friction in play."""
+    from dataclasses import replace
+
+    from smoothride.kernel.batch import LANES, SCALAR_CASES
+
+    assert SCALAR_CASES < 4 < LANES < 33
+    base = thesis_car(1)
+    orifice = replace(base.damper.orifice, coulomb_friction=20.0, friction_velocity=0.05)
+    damper = replace(base.damper, orifice=orifice) if friction else base.damper
+    cars = [replace(base, sprung_mass=base.sprung_mass * (1 + 0.01 * i), damper=damper) for i in range(n)]
+    road = sr.Step(INCH)
+    for car, b in zip(cars, sr.simulate_batch(cars, road, 0.3), strict=True):
+        for key, value in sr.simulate(car, road, 0.3).summary().as_dict().items():
+            assert getattr(b, key) == value or (np.isnan(value) and np.isnan(getattr(b, key))), key
+
+
 def test_batch_leaves_the_garbage_collector_as_it_found_it():
     """simulate_batch pauses the cyclic collector while it makes its summaries, and restores
     it, also when the batch fails."""

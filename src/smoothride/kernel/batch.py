@@ -52,6 +52,11 @@ from smoothride.kernel.model import (
 )
 from smoothride.kernel.rk4 import event_step
 
+#: a block of at most this many cases takes them one by one with scalar steps (the loop that ends
+#: every block's longer cases), as fast as the lanes for three cases and faster for fewer: one 1.0 s
+#: step response of shock #1 takes 0.64 ms so against 1.79 ms in a block of 32 lanes, one of the
+#: lab rig's (with friction) 8.2 ms against 24 ms (docs/performance.md, "Small batches")
+SCALAR_CASES = 3
 #: cases integrated side by side (per instruction set, see compiler.batch_lanes); the loops over
 #: them are what the compiler vectorises
 LANES = batch_lanes()
@@ -278,6 +283,10 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
     the block's shortest run are done lane by lane at the end.  ``two_valves``, ``extras`` and
     ``concepts`` (True or None) are the block's variant (:data:`VARIANTS`), constants at each call
     (the ``_*_block`` functions), so that numba compiles each variant with its own parts only.
+    A block of fewer cases fills its spare lanes with its last case, run without friction and
+    without event steps (a spare lane stops at its first event): they cost only the vectorised
+    work, and their metrics are never read.  A block of at most :data:`SCALAR_CASES` cases takes
+    every step of each case in that last loop instead.
     """
     n_real = cases.shape[0]
     w = np.zeros(_W_ROWS * LANES)
@@ -296,6 +305,8 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
         p = params[c]
         for k in range(N_PARAMS):
             w[(_W_P + k) * LANES + l] = p[k]
+        if l >= n_real:  # a spare lane runs without friction: its tanh, lane by lane, would cost as a real one's
+            w[(_W_P + P_FC) * LANES + l] = 0.0
         frictional = frictional or p[P_FC] > 0.0
         kind = int(p[P_ROAD + R_KIND])
         piecewise = piecewise and kind == road_kind and (kind == ROAD_STEP or kind == ROAD_RAMP or kind == ROAD_BUMP)
@@ -310,6 +321,8 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
         metrics_init(w, _W_MET * LANES + l, LANES)
         _lane_sample(w, l, t0)
         w[_W_H * LANES + l] = dt[c]
+    if n_real <= SCALAR_CASES:  # so few cases: every step of each in the loop below
+        common = 0
     for step in range(1, common + 1):
         for l in range(LANES):
             w[_W_T * LANES + l] = t0 + (step - 1) * w[_W_H * LANES + l]
@@ -325,7 +338,8 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
             n_events = _plain_step(w, rt, rz, piecewise, road_kind)
         if n_events > 0:
             # the spare lanes' events are left alone: such a lane keeps its step's start (it repeats a
-            # real case, and its metrics are never read), so a small batch pays no scalar event steps for it
+            # real case without friction, and its metrics are never read), so a small batch pays no
+            # scalar event steps for it
             for l in range(n_real):
                 if w[_W_EV * LANES + l] != 0.0:
                     c = cases[min(l, n_real - 1)]

@@ -181,3 +181,31 @@ def test_extra_fields_a_record_refuses_get_its_message():
     assert "damper.coulomb_friction" in got["message"][1] and "blowoff.slope_ratio" in got["message"][2]
     alone = run_columns(base, {"blowoff.slope_ratio": np.array([0.2])}, ROAD, 0.1, metrics=("max_jerk",))
     assert list(alone["status"]) == ["invalid"] and "no blow-off valve" in alone["message"][0]
+
+
+def test_tables_run_together_give_each_tables_run_columns(monkeypatch):
+    """run_columns_together runs several (car, table, road, duration, solver) jobs in one batch:
+    each job's result equals its own run_columns' to the bit, also for a job with a refused case
+    (run alone, with the record's message), a sampled road and another car and step."""
+    from smoothride.studies import columns
+    from smoothride.studies.columns import run_columns_together
+
+    alone_roads = []
+    monkeypatch.setattr(columns, "run_columns", lambda car, t, road, *a, **k: alone_roads.append(road)
+                        or run_columns(car, t, road, *a, **k))
+
+    one, three = thesis_car(1), thesis_car(3)
+    table = _table(one, ("vehicle.sprung_mass", "valve.natural_frequency"), 3, seed=2)
+    refused = {k: v.copy() for k, v in table.items()}
+    refused["vehicle.sprung_mass"][1] = -5.0
+    sampled = sr.SampledProfile(np.linspace(0.0, 0.3, 31), 0.02 * np.sin(np.linspace(0.0, 6.0, 31)))
+    jobs = [(one, table, ROAD, 0.2, None), (one, table, sr.Ramp(0.0254, 0.3), 0.3, sr.RK4(dt=2e-4)),
+            (three, {"vehicle.sprung_mass": table["vehicle.sprung_mass"]}, sr.Step(0.01), 0.2, None),
+            (one, refused, ROAD, 0.2, None), (one, table, sampled, 0.2, None)]
+    results = run_columns_together(jobs)
+    assert alone_roads == [ROAD, sampled]  # the refused case's job and the sampled road's, on their own
+    for got, (car, t, road, duration, solver) in zip(results, jobs, strict=True):
+        alone = run_columns(car, t, road, duration, solver=solver)
+        assert list(got["status"]) == list(alone["status"]) and list(got["message"]) == list(alone["message"])
+        for metric in Summary.UNITS:
+            assert np.array_equal(got[metric], alone[metric], equal_nan=True), metric

@@ -1,7 +1,7 @@
 """A table of runs as an identification problem: summary values (overshoot, peak acceleration,
-peak jerk, ...) of many runs, each candidate's runs integrated together on the batch kernel as
-columns (:func:`smoothride.studies.columns.run_columns`: every fittable parameter is a column,
-the candidates need no car each)."""
+peak jerk, ...) of many runs, every candidate's runs integrated together on the batch kernel as
+columns (:func:`smoothride.studies.columns.run_columns_together`: every fittable parameter is a
+column, the candidates need no car each, and one batch holds all the runs)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from smoothride.identify._model import Steps
 from smoothride.identify.fitting import Channel, Problem
 from smoothride.identify.parameters import base_value, make_parameters
 from smoothride.response import Summary
-from smoothride.studies.columns import run_columns
+from smoothride.studies.columns import run_columns_together
 
 #: the Jacobian's step (normalised coordinate) [-]: peaks are sampled at the time steps and jitter
 #: with them as a parameter moves, so the Jacobian is a secant across 1 % of the box
@@ -64,10 +64,10 @@ def runs_problem(cars, runs, names, bounds=None) -> Problem:
     def predict(X):
         X = np.atleast_2d(X)
         out = np.full((len(X), measured.size), np.nan)
-        for i, run in enumerate(runs):  # the candidates as columns, no car each (refused ones: NaN)
-            kept = [col for _, col in positions[i]]
-            result = run_columns(cars[i], {n: X[:, j] for j, n in enumerate(names)}, run.road(), run.duration,
-                                 valve_travel="fixed", solver=steps[id(cars[i])].solver(), metrics=kept)
+        # the candidates as columns, no car each, every run's in one batch (refused ones: NaN)
+        table = {n: X[:, j] for j, n in enumerate(names)}
+        jobs = [(cars[i], table, run.road(), run.duration, steps[id(cars[i])].solver()) for i, run in enumerate(runs)]
+        for i, result in enumerate(run_columns_together(jobs, valve_travel="fixed", metrics=columns)):
             ran = np.isin(result["status"], ("ok", "diverged"))
             for k, col in positions[i]:
                 out[ran, k] = result[col][ran]

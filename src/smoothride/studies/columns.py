@@ -433,8 +433,7 @@ def run_columns(car: QuarterCar, table, road, duration: float, *, valve_travel: 
         if ran.size:
             for m in metrics:
                 out[m][part.start + ran] = values[m]
-            bad = ~np.all([np.isfinite(values[f]) for f in _DIVERGED_FIELDS], axis=0)
-            for i in ran[bad]:
+            for i in ran[_diverged(values)]:
                 status[part.start + i] = "diverged"
                 message[part.start + i] = f"{_case(names, [sub[k][i] for k in names])}: non-finite response"
         left = np.flatnonzero(~done)
@@ -572,24 +571,124 @@ def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, so
     """The summary columns of the packed ``rows`` whose step is stable, and those rows; raises
     where :func:`smoothride.simulation.simulate_batch` would."""
     from smoothride.kernel.batch import integrate_batch
-    from smoothride.solvers.modes import row_steps
     from smoothride.solvers.packing import rest_state
-    from smoothride.solvers.steps import step_counts
 
+    rows, dts, n_steps = _stable_steps(packed, rows, duration, solver)
     if not rows.size:
         return {}, rows
-    params = packed.params[rows]
-    dts, stable = row_steps(params, None if solver is None else solver.dt)
-    if not np.all(stable):  # refused by the step rule: case by case, which says why
-        rows, params, dts = rows[stable], params[stable], dts[stable]
-        if not rows.size:
-            return {}, rows
-    n_steps = step_counts(duration, dts)
     s0 = np.tile(rest_state(), (rows.size, 1))
-    met = integrate_batch(s0, params, packed.road_times, packed.road_heights, 0.0, dts, n_steps)
-    values = Summary.columns_from_metrics(met, road.final_height, packed.valve_travel[rows])
+    met = integrate_batch(s0, packed.params[rows], packed.road_times, packed.road_heights, 0.0, dts, n_steps)
+    return _summary_columns(met, road, packed.valve_travel[rows]), rows
+
+
+def _stable_steps(packed: PackedCases, rows: np.ndarray, duration: float, solver):
+    """The ``rows`` whose step is stable (the others are refused by the step rule, case by case,
+    which says why), with their steps [s] and step counts."""
+    from smoothride.solvers.modes import row_steps
+    from smoothride.solvers.steps import step_counts
+
+    dts, stable = row_steps(packed.params[rows], None if solver is None else solver.dt)
+    rows, dts = rows[stable], dts[stable]
+    return rows, dts, step_counts(duration, dts)
+
+
+def _summary_columns(met: np.ndarray, road, valve_travel: np.ndarray) -> dict[str, np.ndarray]:
+    """The summary columns of metrics rows ``met`` on ``road`` (``liftoff`` as 0.0 or 1.0)."""
+    values = Summary.columns_from_metrics(met, road.final_height, valve_travel)
     values["liftoff"] = values["liftoff"].astype(float)
-    return values, rows
+    return values
+
+
+def run_columns_together(jobs, *, valve_travel: str = "needed", design_step: float = INCH,
+                         metrics=None) -> list[dict[str, np.ndarray]]:
+    """:func:`run_columns` of several tables at once, in one batch-kernel call: ``jobs`` is a list of
+    ``(car, table, road, duration, solver)``, the results are :func:`run_columns`' for each, to the bit.
+
+    For few cases on each of many cars or roads (identification from a table of runs: a candidate
+    or two on each of eight runs), one batch of all of them fills the kernel's lanes, where a batch
+    per job would run each job's cases alone.  A job with a case the columns' screen holds back or
+    the step rule refuses, a sampled road (a batch holds one), the jobs beyond
+    :data:`CHUNK_CASES` cases in all, or a failing batch, go through :func:`run_columns` on their
+    own, which says why case by case.
+
+    Parameters
+    ----------
+    jobs : sequence of tuple
+        ``(car, table, road, duration, solver)`` [a :class:`QuarterCar`, parameter columns in SI,
+        a road, s, an RK4 or None], each as :func:`run_columns` takes them.
+    valve_travel : {"needed", "fixed"}
+        How the valve's travel follows its frequency (as a study's ``base.valve_travel``).
+    design_step : float
+        s_t of ``valve_travel = "needed"`` [m].
+    metrics : sequence of str or None
+        The :class:`~smoothride.response.Summary` fields to return; ``None``: all.
+
+    Returns
+    -------
+    list of dict of str to ndarray
+        :func:`run_columns`' result for each job [each metric in its unit in ``Summary.UNITS``].
+    """
+    from smoothride.kernel.batch import integrate_batch
+    from smoothride.roads import SampledProfile
+    from smoothride.simulation import _check_run
+    from smoothride.solvers.notice import announce_compiling
+    from smoothride.solvers.packing import rest_state
+
+    metrics = _metric_names(metrics)
+    options = {"valve_travel": valve_travel, "design_step": design_step, "metrics": metrics}
+    results: list = [None] * len(jobs)
+    together = []  # (job index, packed rows, their steps and step counts)
+    cases = 0
+    for j, (car, table, road, duration, solver) in enumerate(jobs):
+        size = next(iter(parameter_columns(table).values())).size if len(table) else 0
+        if isinstance(road, SampledProfile) or len(jobs) < 2 or cases + size > CHUNK_CASES:
+            continue
+        packed = pack_columns(car, table, road, valve_travel=valve_travel, design_step=design_step)
+        rows, dts, n_steps = _stable_steps(packed, np.arange(packed.params.shape[0]), _check_run(road, duration),
+                                           solver)
+        if size and packed.valid.all() and rows.size == size:
+            together.append((j, packed, dts, n_steps))
+            cases += size
+    if together:
+        announce_compiling()
+        try:
+            with np.errstate(over="raise"):  # an overflow is an error, as in run_columns
+                met = integrate_batch(np.tile(rest_state(), (sum(p.params.shape[0] for _, p, _, _ in together), 1)),
+                                      np.vstack([p.params for _, p, _, _ in together]), together[0][1].road_times,
+                                      together[0][1].road_heights, 0.0,
+                                      np.concatenate([d for _, _, d, _ in together]),
+                                      np.concatenate([n for _, _, _, n in together]))
+                first = 0
+                for j, packed, _, _ in together:
+                    n = packed.params.shape[0]
+                    values = _summary_columns(met[first:first + n], jobs[j][2], packed.valve_travel)
+                    first += n
+                    results[j] = _as_run_columns(values, metrics, jobs[j][1])
+        except Exception:  # noqa: BLE001 - those jobs go on their own, as run_columns runs them
+            for j, *_ in together:
+                results[j] = None
+    for j, (car, table, road, duration, solver) in enumerate(jobs):
+        if results[j] is None:
+            results[j] = run_columns(car, table, road, duration, solver=solver, **options)
+    return results
+
+
+def _diverged(values: dict) -> np.ndarray:
+    """Which cases of the summary columns ``values`` are ``diverged`` (a non-finite response)."""
+    return ~np.all([np.isfinite(values[f]) for f in _DIVERGED_FIELDS], axis=0)
+
+
+def _as_run_columns(values: dict, metrics: tuple[str, ...], table) -> dict[str, np.ndarray]:
+    """The summary columns ``values`` of every case of ``table`` as :func:`run_columns` returns them:
+    with ``status`` (``ok``, ``diverged``) and ``message``."""
+    names = tuple(parameter_columns(table))
+    n = next(iter(values.values())).size
+    status = np.full(n, "ok", dtype=object)
+    message = np.full(n, "", dtype=object)
+    for i in np.flatnonzero(_diverged(values)):
+        status[i] = "diverged"
+        message[i] = f"{_case(names, [np.asarray(table[k])[i] for k in names])}: non-finite response"
+    return {m: values[m] for m in metrics} | {"status": status, "message": message}
 
 
 def _one_by_one(car, names, rows, at, road, duration, solver, options, outputs) -> None:

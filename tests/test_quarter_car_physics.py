@@ -315,17 +315,17 @@ def test_batch_equals_single_runs():
 
 
 @pytest.mark.parametrize("friction", [False, True], ids=["valve", "valve-and-friction"])
-@pytest.mark.parametrize("n", [1, 3, 4, 33])
+@pytest.mark.parametrize("n", [1, 3, 4, 20, 36])
 def test_small_batches_and_spare_lanes_equal_single_runs(n, friction):
     """A batch of up to SCALAR_CASES cases steps each case alone; a larger one fills its last
-    block's spare lanes with a copy of its last case (without friction, without event steps):
-    either way every case's metrics are its single run's, to the bit, with valve events and
-    Coulomb friction in play."""
+    block's spare lanes with a copy of its last case (without friction, without event steps; 4,
+    20 and 36 cases leave 28, 12 and 28 spare lanes with 32 lanes): either way every case's
+    metrics are its single run's, to the bit, with valve events and Coulomb friction in play."""
     from dataclasses import replace
 
     from smoothride.kernel.batch import LANES, SCALAR_CASES
 
-    assert SCALAR_CASES < 4 < LANES < 33
+    assert SCALAR_CASES < 4 < LANES
     base = thesis_car(1)
     orifice = replace(base.damper.orifice, coulomb_friction=20.0, friction_velocity=0.05)
     damper = replace(base.damper, orifice=orifice) if friction else base.damper

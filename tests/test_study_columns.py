@@ -3,6 +3,8 @@ out, to the bit as the case-by-case path (a car per case through run_batch)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -185,27 +187,34 @@ def test_extra_fields_a_record_refuses_get_its_message():
 
 def test_tables_run_together_give_each_tables_run_columns(monkeypatch):
     """run_columns_together runs several (car, table, road, duration, solver) jobs in one batch:
-    each job's result equals its own run_columns' to the bit, also for a job with a refused case
-    (run alone, with the record's message), a sampled road and another car and step."""
+    each job's result equals its own run_columns' to the bit.  The jobs that cannot join it go
+    alone, with run_columns' statuses and messages: a refused case, a NaN whose rates overflow, a
+    frequency that would need billions of steps, a sampled road."""
+    import pandas as pd
+
     from smoothride.studies import columns
     from smoothride.studies.columns import run_columns_together
 
-    alone_roads = []
-    monkeypatch.setattr(columns, "run_columns", lambda car, t, road, *a, **k: alone_roads.append(road)
-                        or run_columns(car, t, road, *a, **k))
-
+    alone = []
+    monkeypatch.setattr(columns, "run_columns", lambda car, t, *a, **k: alone.append(id(t))
+                        or run_columns(car, t, *a, **k))
     one, three = thesis_car(1), thesis_car(3)
     table = _table(one, ("vehicle.sprung_mass", "valve.natural_frequency"), 3, seed=2)
     refused = {k: v.copy() for k, v in table.items()}
     refused["vehicle.sprung_mass"][1] = -5.0
+    nan = {"vehicle.sprung_mass": np.array([300.0, math.nan])}
+    fast = {"valve.natural_frequency": np.array([60.0, 1e9])}
     sampled = sr.SampledProfile(np.linspace(0.0, 0.3, 31), 0.02 * np.sin(np.linspace(0.0, 6.0, 31)))
-    jobs = [(one, table, ROAD, 0.2, None), (one, table, sr.Ramp(0.0254, 0.3), 0.3, sr.RK4(dt=2e-4)),
-            (three, {"vehicle.sprung_mass": table["vehicle.sprung_mass"]}, sr.Step(0.01), 0.2, None),
-            (one, refused, ROAD, 0.2, None), (one, table, sampled, 0.2, None)]
+    ramp_table, other = pd.DataFrame(table), {"vehicle.sprung_mass": table["vehicle.sprung_mass"].copy()}
+    on_sampled = {k: v.copy() for k, v in table.items()}
+    jobs = [(one, table, ROAD, 0.2, None), (one, ramp_table, sr.Ramp(0.0254, 0.3), 0.3, sr.RK4(dt=2e-4)),
+            (three, other, sr.Step(0.01), 0.2, None), (one, refused, ROAD, 0.2, None), (one, nan, ROAD, 0.1, None),
+            (one, fast, ROAD, 0.1, None), (one, on_sampled, sampled, 0.2, None)]
     results = run_columns_together(jobs)
-    assert alone_roads == [ROAD, sampled]  # the refused case's job and the sampled road's, on their own
+    assert alone == [id(refused), id(nan), id(fast), id(on_sampled)]
     for got, (car, t, road, duration, solver) in zip(results, jobs, strict=True):
-        alone = run_columns(car, t, road, duration, solver=solver)
-        assert list(got["status"]) == list(alone["status"]) and list(got["message"]) == list(alone["message"])
+        by_itself = run_columns(car, t, road, duration, solver=solver)
+        assert list(got["status"]) == list(by_itself["status"]) and list(got["message"]) == list(by_itself["message"])
         for metric in Summary.UNITS:
-            assert np.array_equal(got[metric], alone[metric], equal_nan=True), metric
+            assert np.array_equal(got[metric], by_itself[metric], equal_nan=True), metric
+    assert list(results[4]["status"]) == ["ok", "invalid"] and list(results[5]["status"]) == ["ok", "failed"]

@@ -640,13 +640,20 @@ def run_columns_together(jobs, *, valve_travel: str = "needed", design_step: flo
     together = []  # (job index, packed rows, their steps and step counts)
     cases = 0
     for j, (car, table, road, duration, solver) in enumerate(jobs):
-        size = next(iter(parameter_columns(table).values())).size if len(table) else 0
-        if isinstance(road, SampledProfile) or len(jobs) < 2 or cases + size > CHUNK_CASES:
+        columns = parameter_columns(table)
+        size = next(iter(columns.values())).size if columns else 0
+        if isinstance(road, SampledProfile) or len(jobs) < 2 or not size or cases + size > CHUNK_CASES:
             continue
-        packed = pack_columns(car, table, road, valve_travel=valve_travel, design_step=design_step)
-        rows, dts, n_steps = _stable_steps(packed, np.arange(packed.params.shape[0]), _check_run(road, duration),
-                                           solver)
-        if size and packed.valid.all() and rows.size == size:
+        simulated = _check_run(road, duration)
+        try:  # a job whose cases are not all fit to run together goes alone (run_columns says why)
+            with np.errstate(over="raise"):
+                packed = pack_columns(car, table, road, valve_travel=valve_travel, design_step=design_step)
+                if not packed.valid.all():
+                    continue
+                rows, dts, n_steps = _stable_steps(packed, np.arange(size), simulated, solver)
+        except Exception:  # noqa: BLE001 - e.g. rates or step counts that overflow: run_columns' cases
+            continue
+        if rows.size == size:
             together.append((j, packed, dts, n_steps))
             cases += size
     if together:

@@ -113,7 +113,7 @@ def _apply(car: QuarterCar, names, row, travel: str, design_step: float) -> Quar
     """:func:`apply` with the sizing options given (``travel``, ``design_step`` [m])."""
     values = dict(zip(names, (float(v) for v in row)))
     extra = {k: values.pop(k) for k in list(values) if k in EXTRA_PARAMETERS}
-    if values or not extra:  # (a valve's K and C are derived anew from its frequency when sized)
+    if values or not extra:  # extras alone keep the valve: sizing it re-derives K and C from its frequency
         car = _apply_study(car, values, travel, design_step)
     return _apply_extra(car, extra) if extra else car
 

@@ -400,7 +400,7 @@ def test_batch_equals_single_runs_while_sliding():
 
 def _commanded(damper, x, vx, y, vy, c):
     from smoothride.kernel.concepts import command
-    from smoothride.kernel.events import commanded
+    from smoothride.kernel.switches import commanded
 
     p = car_params(BASE.with_damper(damper))
     branch, _ = commanded(x, vx, y, vy, c, p, 0, 1)

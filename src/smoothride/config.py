@@ -256,32 +256,6 @@ def vehicle_from_table(table: dict, damper, where: str = "vehicle") -> QuarterCa
         raise ConfigError(str(exc)) from None
 
 
-def valve_from_table(table: dict, where: str) -> Valve:
-    """A :class:`Valve` from a valve table.
-
-    K and C follow from ``natural_frequency`` and ``damping_ratio`` where those are given
-    (eq. 2.8, :func:`smoothride.design.equations.valve_spring_and_damping`).
-
-    Parameters
-    ----------
-    table : dict
-        The ``[dampers.NAME.valve]`` (or ``down_valve``) table as read from TOML.
-    where : str
-        The table's name in error messages (``dampers.soft.valve``).
-
-    Returns
-    -------
-    Valve
-        The valve, in SI.
-
-    Raises
-    ------
-    ConfigError
-        Naming ``where.key``, the value and the unit of the first bad entry.
-    """
-    return _valve(validate(ValveTable, table, where), where)
-
-
 def _valve(table: ValveTable, where: str) -> Valve:
     v = table.model_dump(exclude_unset=True)
     for key, unit in (("mass", "kg"), ("spring_rate", "N/m"), ("natural_frequency", "rad/s")):

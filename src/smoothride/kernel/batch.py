@@ -42,15 +42,10 @@ from smoothride.kernel.layout import (
     V_ON,
 )
 from smoothride.kernel.metrics import metrics_init, metrics_update
-from smoothride.kernel.model import (
-    evaluate,
-    evaluate_at,
-    friction_shape,
-    road_height,
-    road_piecewise,
-    road_rate,
-)
+from smoothride.kernel.model import evaluate, evaluate_at
+from smoothride.kernel.orifice import friction_shape
 from smoothride.kernel.rk4 import event_step
+from smoothride.kernel.road import road_height, road_piecewise, road_rate
 
 #: a block of at most this many cases takes them one by one with scalar steps (the loop that ends
 #: every block's longer cases), as fast as the lanes for three cases and faster for fewer: one 1.0 s

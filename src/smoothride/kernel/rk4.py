@@ -17,13 +17,11 @@ from smoothride.kernel.events import (
     apply_stop_event,
     clamp_valves,
     first_event,
-    first_switch,
     initial_modes,
-    leave_surface,
-    switch_pending,
 )
 from smoothride.kernel.layout import FREE, N_OUTPUTS, N_VALVES, O_ACC_WHEEL, SA_SLIDE
 from smoothride.kernel.model import evaluate, evaluate_case
+from smoothride.kernel.switches import first_switch, leave_surface, switch_pending
 
 #: ``which`` of a semi-active switch in :func:`event_step` (valves are 0 and 1)
 _SWITCH = N_VALVES

@@ -42,16 +42,9 @@ from smoothride.kernel.layout import (
     V_ON,
     V_RMAX,
 )
-from smoothride.kernel.model import (
-    damper_linear,
-    damper_rate,
-    damper_total,
-    friction_shape,
-    road_height,
-    valve_acceleration,
-    valve_area,
-    valve_rhs,
-)
+from smoothride.kernel.orifice import damper_linear, damper_rate, damper_total, friction_shape
+from smoothride.kernel.road import road_height
+from smoothride.kernel.valve import valve_acceleration, valve_area, valve_rhs
 
 # body parameters
 B_MASS, B_PITCH, B_ROLL = 0, 1, 2
@@ -85,22 +78,6 @@ def n_states(n_corners: int) -> int:
         Length of the rigid body's state vector.
     """
     return N_BODY_STATES + N_CORNER_STATES * n_corners
-
-
-def n_outputs(n_corners: int) -> int:
-    """Length of the output vector of the rigid body on ``n_corners`` corners.
-
-    Parameters
-    ----------
-    n_corners : int
-        Number of corners.
-
-    Returns
-    -------
-    n : int
-        Length of the rigid body's output vector.
-    """
-    return N_BODY_OUTPUTS + N_CORNER_OUTPUTS * n_corners
 
 
 @njit(**HOT)

@@ -271,16 +271,9 @@ def run(car, road, duration: float, solver: Adaptive, initial=None):
     """
     from scipy.integrate import solve_ivp
 
-    from smoothride.kernel.events import (
-        STOP_TOLERANCE,
-        apply_stop_event,
-        initial_modes,
-        leave_surface,
-        modes_at,
-        release_margin,
-        switch_margin,
-    )
+    from smoothride.kernel.events import STOP_TOLERANCE, apply_stop_event, initial_modes, release_margin
     from smoothride.kernel.model import concepts_of, evaluate
+    from smoothride.kernel.switches import leave_surface, modes_at, switch_margin
 
     p, rt, rz = pack(car, road)
     fastest = linear.fastest_mode(car)

@@ -432,7 +432,7 @@ def damper_force(damper, velocity):
     ndarray
         F [N], the shape of ``velocity``.
     """
-    from smoothride.kernel.model import damper_force as kernel_force
+    from smoothride.kernel.orifice import damper_force as kernel_force
 
     p = damper_params(damper)
     v = np.asarray(velocity, dtype=float)

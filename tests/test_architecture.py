@@ -1,4 +1,5 @@
-"""The package's layout: no import cycle between its modules (module- and function-level imports alike)."""
+"""The package's layout: no import cycle between its modules, and no import that runs up a floor
+(module- and function-level imports alike)."""
 
 from __future__ import annotations
 
@@ -71,6 +72,70 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     return out
 
 
+#: The package's floors, bottom to top: a module may import its own floor and those below, never one
+#: above.  A module's floor is that of the longest name listed that it is, or lies under.
+FLOORS = (
+    # the compiled kernels on SI floats, and what everything shares: errors, units, figures
+    ("ground", ("smoothride.kernel", "smoothride.errors", "smoothride.units", "smoothride.resources",
+                "smoothride.signals", "smoothride.figures")),
+    # what a car is made of, each record checking its own values
+    ("models and dampers", ("smoothride.dampers", "smoothride.vehicles", "smoothride.roads",
+                            "smoothride.validation", "smoothride.plausibility", "smoothride.schemas")),
+    # the solvers and the response they return
+    ("solvers", ("smoothride.solvers", "smoothride.response")),
+    # the thesis's design equations, sizing, closed form, procedure and laws (pure functions)
+    ("design equations", ("smoothride.design",)),
+    # where cars come from: presets, the thesis's data, TOML
+    ("cars", ("smoothride.presets", "smoothride.thesis_data", "smoothride.config", "smoothride.cars")),
+    # one run, many runs
+    ("simulate and batch", ("smoothride.simulation", "smoothride.outputs", "smoothride.batch",
+                            "smoothride.parameters", "smoothride.parallel")),
+    # what a run is judged by
+    ("metrics and frequency", ("smoothride.comfort", "smoothride.frequency", "smoothride.lab")),
+    # the jobs built on runs: the design workflow, studies, the benchmark, identification
+    ("workflows", ("smoothride.design.study", "smoothride.design.optimize", "smoothride.design.comparison",
+                   "smoothride.studies", "smoothride.benchmark", "smoothride.identify")),
+    ("reports", ("smoothride.report", "smoothride.reproduce")),
+    ("front doors", ("smoothride.explore", "smoothride.commands", "smoothride.cli", "smoothride.schemas.__main__",
+                     "smoothride")),
+)
+
+
+def floor_of(module: str, floors=FLOORS) -> int:
+    """The index in ``floors`` of the floor ``module`` stands on (the longest name that holds it)."""
+    best, level = "", None
+    for i, (_, names) in enumerate(floors):
+        for name in names:
+            if (module == name or module.startswith(name + ".")) and len(name) > len(best):
+                best, level = name, i
+    if level is None:
+        raise KeyError(f"{module} stands on no floor: add it to FLOORS")
+    return level
+
+
+def upward_imports(graph: dict[str, set[str]], floors=FLOORS) -> list[str]:
+    """Every import of a module on a higher floor than the importer's, as "a (floor) -> b (floor)"."""
+    out = []
+    for a in sorted(graph):
+        for b in sorted(graph[a]):
+            fa, fb = floor_of(a, floors), floor_of(b, floors)
+            if fb > fa:
+                out.append(f"{a} ({floors[fa][0]}) -> {b} ({floors[fb][0]})")
+    return out
+
+
+def test_floor_check_finds_a_planted_upward_import():
+    floors = (("low", ("p.low",)), ("high", ("p.high", "p.low.top")))
+    assert upward_imports({"p.low.a": {"p.high.b"}, "p.high.b": {"p.low.a"}, "p.low.top": {"p.low.a"}}, floors) \
+        == ["p.low.a (low) -> p.high.b (high)"]
+    assert floor_of("p.low.top.x", floors) == 1
+
+
+def test_no_import_runs_up_a_floor():
+    found = upward_imports(import_graph())
+    assert not found, "imports up a floor: " + "; ".join(found)
+
+
 def test_cycle_finder_finds_a_planted_cycle():
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
     assert cycles({"a": {"b"}, "b": set()}) == []
@@ -83,7 +148,7 @@ def test_the_package_has_no_import_cycle():
 
 def test_import_graph_sees_function_level_imports():
     graph = import_graph()
-    assert "smoothride.report.figures" in graph["smoothride.response"]  # Response.plot imports it lazily
+    assert "smoothride.figures" in graph["smoothride.response"]  # Response.plot imports it lazily
 
 
 def test_importing_the_package_loads_no_heavy_library():

@@ -286,7 +286,7 @@ class TimeResponse(ABC):
         np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.10g")
 
     def plot(self, ax=None, signals=None):
-        """Plot signals against time (see :func:`smoothride.report.figures.plot_responses`); by default
+        """Plot signals against time (see :func:`smoothride.figures.plot_responses`); by default
         the body's (or the heave's) displacement, acceleration and jerk.
 
         Parameters
@@ -301,7 +301,7 @@ class TimeResponse(ABC):
         sequence of matplotlib.axes.Axes
             The axes, one per signal.
         """
-        from smoothride.report.figures import plot_responses
+        from smoothride.figures import plot_responses
 
         return plot_responses([self], signals=signals or self.default_plot_signals(), axes=ax)
 

@@ -1,5 +1,6 @@
 """What users read: HTML pages, figures, text tables and strict JSON.
 
-matplotlib is imported here only (through :func:`smoothride.report.figures.pyplot`), and only
-when a figure is drawn; the models, solvers and design functions never import it.
+matplotlib is imported only through :func:`smoothride.figures.pyplot` (the ground floor's figure
+helpers, which :meth:`smoothride.response.Response.plot` uses too), and only when a figure is
+drawn; the models, solvers and design functions never import it.
 """

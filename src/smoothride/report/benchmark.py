@@ -6,7 +6,7 @@ import json
 import math
 from pathlib import Path
 
-from smoothride.report.figures import finish, pyplot
+from smoothride.figures import finish, pyplot
 from smoothride.report.html import Figure, write_page
 from smoothride.report.text import strict
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from smoothride.report.figures import png, pyplot
+from smoothride.figures import png, pyplot
 from smoothride.report.html import Figure, write_page
 from smoothride.report.text import strict, text_table
 from smoothride.units import shown

@@ -10,7 +10,7 @@ from smoothride.design.comparison import CaseResult
 from smoothride.design.procedure import ValveDesign
 from smoothride.design.study import DesignStudy
 from smoothride.design.toml_io import write_cars_toml
-from smoothride.report.figures import plot_responses, png, pyplot
+from smoothride.figures import plot_responses, png, pyplot
 from smoothride.report.html import Figure, write_page
 from smoothride.report.text import strict, text_table
 from smoothride.units import shown

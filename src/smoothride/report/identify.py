@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from smoothride.report.figures import finish, pyplot
+from smoothride.figures import finish, pyplot
 from smoothride.report.html import Figure, write_page
 from smoothride.report.text import strict, text_table
 

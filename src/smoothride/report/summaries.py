@@ -79,7 +79,7 @@ def write_histories(responses: dict[str, Response], csv_path=None, plot_path=Non
         for name, response in responses.items():
             response.to_csv(per_case_path(csv_path, name, len(responses)))
     if plot_path:
-        from smoothride.report.figures import save_comparison
+        from smoothride.figures import save_comparison
 
         save_comparison(list(responses.values()), plot_path)
 

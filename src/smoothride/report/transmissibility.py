@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from smoothride.report.figures import png, pyplot
+from smoothride.figures import png, pyplot
 from smoothride.report.html import Figure, write_page
 from smoothride.report.text import strict
 

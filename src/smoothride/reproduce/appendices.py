@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from smoothride.comfort import cams, indices, jerk_meter
-from smoothride.report.figures import finish, pyplot
+from smoothride.figures import finish, pyplot
 from smoothride.reproduce.base import Section, about, at_least, exactly, more_than, printed_digits
 from smoothride.thesis_data import COMFORT_SURVEY
 from smoothride.units import INCH

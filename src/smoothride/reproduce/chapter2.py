@@ -12,10 +12,10 @@ from smoothride.dampers import InertialValveDamper
 from smoothride.design import equations as eq
 from smoothride.design.closed_form import closed_form_step, first_jerk_peak
 from smoothride.design.procedure import retune_valve
+from smoothride.figures import finish, pyplot
 from smoothride.frequency import SineResult, sine_steady_state
 from smoothride.frequency.steady_state import MAX_CYCLES, TOLERANCE
 from smoothride.presets import thesis_car
-from smoothride.report.figures import finish, pyplot
 from smoothride.reproduce.base import (
     Section,
     at_least,

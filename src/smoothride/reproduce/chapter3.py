@@ -13,8 +13,8 @@ from smoothride import lab
 from smoothride.dampers import InertialValveDamper
 from smoothride.design import equations as eq
 from smoothride.design.procedure import retune_valve
+from smoothride.figures import finish, pyplot
 from smoothride.presets import thesis_car
-from smoothride.report.figures import finish, pyplot
 from smoothride.reproduce.base import Section, at_least, at_most, more_than, printed_digits
 from smoothride.roads import Step
 from smoothride.simulation import simulate_batch

@@ -1,4 +1,8 @@
-"""Figures: matplotlib on the Agg backend, PNG bytes, and overlays of responses."""
+"""Figures: matplotlib on the Agg backend, PNG bytes, and overlays of responses.
+
+It imports nothing of the package, so that everything from :class:`smoothride.response.Response`
+up to the reports can draw with it; matplotlib itself is imported on the first figure only.
+"""
 
 from __future__ import annotations
 

@@ -6,9 +6,9 @@ import json
 
 import pytest
 
+from smoothride.design import laws
 from smoothride.design.procedure import design_valve
 from smoothride.presets import thesis_car, thesis_shock
-from smoothride.studies import fit
 from tests.conftest import run_cli
 
 
@@ -19,7 +19,7 @@ def _cli(*args, cwd=None):
 
 
 def test_design_with_the_fitted_law():
-    law = fit.fitted_law(fit.thesis_study_coefficients())
+    law = laws.fitted_law(laws.thesis_study_coefficients())
     d = design_valve(thesis_car(1), thesis_shock(3), frequency_law=law, law_name="refit")
     expected = float(law(thesis_shock(3).piston_area / d.orifice_area, thesis_car(1).wheel_frequency))
     assert d.natural_frequency == pytest.approx(expected) and d.sources["natural_frequency"] == "refit"
@@ -28,7 +28,7 @@ def test_design_with_the_fitted_law():
 
 
 def test_design_with_a_law_file_equal_to_eq_2_14(tmp_path):
-    path = fit.save_coefficients(fit.eq_2_14_coefficients(), tmp_path / "law.json")
+    path = laws.save_coefficients(laws.eq_2_14_coefficients(), tmp_path / "law.json")
     doc = json.loads(_cli("design", "--law", "fitted", "--law-file", str(path), "--json"))
     plain = json.loads(_cli("design", "--json"))
     key = "valve natural frequency omega_n"

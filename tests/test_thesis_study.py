@@ -9,12 +9,84 @@ import numpy as np
 import pytest
 
 import smoothride as sr
-from smoothride.design.equations import EQ_2_14_RANGES, valve_frequency_polynomial, valve_natural_frequency
+from smoothride.design import laws
+from smoothride.design.equations import (
+    EQ_2_14_COEFFICIENTS,
+    EQ_2_14_RANGES,
+    valve_frequency_polynomial,
+    valve_natural_frequency,
+)
 from smoothride.errors import ConfigError, ParameterError
-from smoothride.studies import fit
+from smoothride.studies import regression, sobol
+from smoothride.studies import thesis_analysis as ta
 from smoothride.studies import thesis_study as ts
+from tests.conftest import run_cli
 
 INCH = 0.0254
+
+
+# --------------------------------------------------------------------------- test functions
+
+
+def normal_equations(terms: laws.TermSet, area_ratio, wheel_frequency, target) -> np.ndarray:
+    """CURVEFIT's own route (Appendix F): solve X^T X a = X^T y, unscaled, by elimination.
+
+    Parameters
+    ----------
+    terms : TermSet
+        The law's terms.
+    area_ratio, wheel_frequency : array_like
+        A/Ac [-] and omega_2 [rad/s] of the data points.
+    target : array_like
+        The best valve natural frequency [rad/s] at those points.
+
+    Returns
+    -------
+    ndarray
+        One coefficient per term, as :func:`least_squares` gives them [rad/s per term unit].
+    """
+    x = terms.design_matrix(area_ratio, wheel_frequency)
+    y = regression._target(terms, target)
+    return np.linalg.solve(x.T @ x, x.T @ y)
+
+
+def ishigami(x, a: float = 7.0, b: float = 0.1) -> np.ndarray:
+    """Ishigami test function on [-pi, pi]^3: sin x1 + a sin^2 x2 + b x3^4 sin x1.
+
+    Parameters
+    ----------
+    x : array_like
+        Inputs, shape (m, 3), each in [-pi, pi] [-].
+    a, b : float
+        The function's constants [-].
+
+    Returns
+    -------
+    ndarray
+        f(x), shape (m,) [-].
+    """
+    x = np.asarray(x, dtype=float)
+    return np.sin(x[:, 0]) + a * np.sin(x[:, 1]) ** 2 + b * x[:, 2] ** 4 * np.sin(x[:, 0])
+
+
+def ishigami_indices(a: float = 7.0, b: float = 0.1) -> tuple[np.ndarray, np.ndarray]:
+    """Analytic first-order and total Sobol indices of :func:`ishigami`.
+
+    Parameters
+    ----------
+    a, b : float
+        The function's constants [-].
+
+    Returns
+    -------
+    first, total : ndarray
+        The three first-order and total indices [-].
+    """
+    v1 = 0.5 * (1 + b * math.pi**4 / 5) ** 2
+    v2 = a**2 / 8
+    v13 = b**2 * math.pi**8 * (1 / 18 - 1 / 50)
+    v = v1 + v2 + v13
+    return np.array([v1, v2, 0.0]) / v, np.array([v1 + v13, v2, v13]) / v
 
 
 @pytest.fixture(scope="module")
@@ -117,24 +189,39 @@ def test_least_squares_recovers_eq_2_14_from_its_own_values():
     ac, a_ = rng.uniform(0.005, 0.09, 300), rng.uniform(0.375, 1.6, 300)
     kt, m2 = rng.uniform(600, 1850, 300), rng.uniform(0.2, 0.55, 300)
     r, w = a_ / ac, np.sqrt(kt / m2)
-    coef = fit.least_squares(fit.EQ_2_14_TERMS, r, w, valve_frequency_polynomial(r, w))
-    np.testing.assert_allclose(coef, fit.EQ_2_14_COEFFICIENTS, rtol=1e-8)
-    np.testing.assert_allclose(fit.evaluate(fit.EQ_2_14_TERMS, coef, r, w), valve_frequency_polynomial(r, w),
+    coef = regression.least_squares(laws.EQ_2_14_TERMS, r, w, valve_frequency_polynomial(r, w))
+    np.testing.assert_allclose(coef, EQ_2_14_COEFFICIENTS, rtol=1e-8)
+    np.testing.assert_allclose(laws.evaluate(laws.EQ_2_14_TERMS, coef, r, w), valve_frequency_polynomial(r, w),
                                rtol=1e-10, atol=1e-9)
-    assert len(fit.EQ_2_14_TERMS) == 14  # as printed (CURVEFIT's listing shows its 12-term example)
+    assert len(laws.EQ_2_14_TERMS) == 14  # as printed (CURVEFIT's listing shows its 12-term example)
+
+
+def test_curvefits_normal_equations_give_the_least_squares_coefficients():
+    """CURVEFIT's own route (the normal equations, Appendix F) and :func:`least_squares` (scaled
+    orthogonal factorisation) give the same coefficients: eq. 2.14's from its own values, and
+    those of a noisy linear law."""
+    rng = np.random.default_rng(3)
+    ac, a_ = rng.uniform(0.005, 0.09, 300), rng.uniform(0.375, 1.6, 300)
+    kt, m2 = rng.uniform(600, 1850, 300), rng.uniform(0.2, 0.55, 300)
+    r, w = a_ / ac, np.sqrt(kt / m2)
+    np.testing.assert_allclose(normal_equations(laws.EQ_2_14_TERMS, r, w, valve_frequency_polynomial(r, w)),
+                               EQ_2_14_COEFFICIENTS, rtol=1e-8)
+    y = 50 + 0.2 * r + 0.3 * w + rng.normal(0, 2, 300)
+    lin = laws.TermSet("lin", ((0, 0), (1, 0), (0, 1)))
+    np.testing.assert_allclose(normal_equations(lin, r, w, y), regression.least_squares(lin, r, w, y), rtol=1e-10)
 
 
 def test_kfold_predictions_come_from_laws_that_never_saw_the_point():
     rng = np.random.default_rng(0)
     a, w = rng.uniform(5, 300, 97), rng.uniform(30, 100, 97)
     y = 50 + 0.2 * a + 0.3 * w + rng.normal(0, 2, 97)
-    folds = fit.kfold_indices(97, 10, seed=4)
+    folds = regression.kfold_indices(97, 10, seed=4)
     assert sorted(np.concatenate(folds).tolist()) == list(range(97))
     assert max(map(len, folds)) - min(map(len, folds)) <= 1
 
     def spy(at, wt, yt):
         seen = set(at.tolist())
-        inner = fit.fixed_terms(fit.TermSet("lin", ((0, 0), (1, 0), (0, 1))))(at, wt, yt)
+        inner = regression.fixed_terms(laws.TermSet("lin", ((0, 0), (1, 0), (0, 1))))(at, wt, yt)
 
         def law(a2, w2):
             assert not seen.intersection(a2.tolist()), "a held-out point was in the training fold"
@@ -142,13 +229,13 @@ def test_kfold_predictions_come_from_laws_that_never_saw_the_point():
 
         return law
 
-    pred, cv = fit.cross_validate(spy, a, w, y, k=10, seed=4)
-    terms = fit.TermSet("lin", ((0, 0), (1, 0), (0, 1)))
+    pred, cv = regression.cross_validate(spy, a, w, y, k=10, seed=4)
+    terms = laws.TermSet("lin", ((0, 0), (1, 0), (0, 1)))
     for fold in folds:
         train = np.setdiff1d(np.arange(97), fold)
-        coef = fit.least_squares(terms, a[train], w[train], y[train])
-        np.testing.assert_allclose(pred[fold], fit.evaluate(terms, coef, a[fold], w[fold]), rtol=1e-12)
-    in_sample = fit.fit_errors(fit.evaluate(terms, fit.least_squares(terms, a, w, y), a, w), y)
+        coef = regression.least_squares(terms, a[train], w[train], y[train])
+        np.testing.assert_allclose(pred[fold], laws.evaluate(terms, coef, a[fold], w[fold]), rtol=1e-12)
+    in_sample = regression.fit_errors(laws.evaluate(terms, regression.least_squares(terms, a, w, y), a, w), y)
     assert cv["rms"] > in_sample["rms"]  # held-out error exceeds the training error on noisy data
     assert cv["n"] == 97
 
@@ -156,10 +243,10 @@ def test_kfold_predictions_come_from_laws_that_never_saw_the_point():
 def test_sobol_indices_reproduce_the_analytic_ishigami_indices():
     """Ishigami (a = 7, b = 0.1): S = (0.314, 0.442, 0), ST = (0.558, 0.442, 0.244); scipy's
     Saltelli 2010 estimator at N = 2048 within 0.01, and each 95 % interval holds the exact value."""
-    first, total = fit.ishigami_indices()
+    first, total = ishigami_indices()
     np.testing.assert_allclose(first, [0.3139, 0.4424, 0.0], atol=5e-4)
     np.testing.assert_allclose(total, [0.5576, 0.4424, 0.2437], atol=5e-4)
-    s = fit.sobol_indices(fit.ishigami, [[-math.pi, math.pi]] * 3, n=2048, seed=1, n_bootstrap=200)
+    s = sobol.sobol_indices(ishigami, [[-math.pi, math.pi]] * 3, n=2048, seed=1, n_bootstrap=200)
     assert s.names == ("x1", "x2", "x3") and s.n_base == 2048
     np.testing.assert_allclose(s.first, first, atol=0.01)
     np.testing.assert_allclose(s.total, total, atol=0.01)
@@ -171,10 +258,10 @@ def test_sobol_indices_of_several_outputs_equal_those_of_each_alone():
     bounds = [[-math.pi, math.pi]] * 3
 
     def two(x):
-        return np.stack([fit.ishigami(x), x[:, 0] + 2 * x[:, 1] + x[:, 2]], axis=1)
+        return np.stack([ishigami(x), x[:, 0] + 2 * x[:, 1] + x[:, 2]], axis=1)
 
-    both = fit.sobol_indices(two, bounds, n=256, seed=2, n_bootstrap=50)
-    alone = fit.sobol_indices(fit.ishigami, bounds, n=256, seed=2, n_bootstrap=50)
+    both = sobol.sobol_indices(two, bounds, n=256, seed=2, n_bootstrap=50)
+    alone = sobol.sobol_indices(ishigami, bounds, n=256, seed=2, n_bootstrap=50)
     assert len(both) == 2
     np.testing.assert_allclose(both[0].first, alone.first, rtol=0, atol=1e-12)
     np.testing.assert_allclose(both[0].total_ci, alone.total_ci, rtol=0, atol=1e-12)
@@ -186,18 +273,18 @@ def test_sobol_indices_of_several_outputs_equal_those_of_each_alone():
 def test_sobol_indices_refuse_a_base_sample_not_a_power_of_two_and_failed_runs():
     bounds = [[-math.pi, math.pi]] * 3
     with pytest.raises(ParameterError, match="n = 1000: must be a power of 2"):
-        fit.sobol_indices(fit.ishigami, bounds, n=1000)
+        sobol.sobol_indices(ishigami, bounds, n=1000)
     with pytest.raises(ParameterError, match="non-finite outputs"):
-        fit.sobol_indices(lambda x: np.where(x[:, 0] > 3.0, np.nan, fit.ishigami(x)), bounds, n=64)
-    with pytest.raises(SystemExit):
-        ts.main(["--n", "6", "--sobol", "100"])
+        sobol.sobol_indices(lambda x: np.where(x[:, 0] > 3.0, np.nan, ishigami(x)), bounds, n=64)
+    refused = run_cli("thesis-study", "--n", "6", "--sobol", "100")
+    assert refused.exit_code == 2 and "power of 2" in refused.stderr
 
 
 def test_sensitivity_of_the_optimum_is_carried_by_eq_2_14s_four_inputs(small_study):
     """Sobol indices of the thesis study on a small base sample (N = 32, 320 optimisations): the
     optimum omega_n depends on Ac, A, Kt, m2 (eq. 2.14's inputs) far more than on m1, k, Cv, Cb,
     and hardly on the sprung mass, as the N = 1024 study finds."""
-    s_opt, s_pen = ts.sensitivity(small_study, n_base=32, n_bootstrap=100)
+    s_opt, s_pen = ta.sensitivity(small_study, n_base=32, n_bootstrap=100)
     assert s_opt.names == s_pen.names == ("Ac", "A", "Kt", "m2", "m1", "k", "Cv", "Cb")
     assert s_opt.n_base == s_pen.n_base == 32
     total = dict(zip(s_opt.names, s_opt.total))
@@ -207,19 +294,19 @@ def test_sensitivity_of_the_optimum_is_carried_by_eq_2_14s_four_inputs(small_stu
 
 
 def test_fitted_law_json_round_trips(tmp_path):
-    terms = fit.log_polynomial(2)
-    c = fit.FittedCoefficients(terms, (4.1, 0.2, -0.01, 0.003, 0.004, -0.002),
+    terms = regression.log_polynomial(2)
+    c = laws.FittedCoefficients(terms, (4.1, 0.2, -0.01, 0.003, 0.004, -0.002),
                                valid={"area_ratio": [4.0, 320.0]}, info={"note": "test"})
-    path = fit.save_coefficients(c, tmp_path / "law.json")
-    back = fit.load_coefficients(path)
+    path = laws.save_coefficients(c, tmp_path / "law.json")
+    back = laws.load_coefficients(path)
     assert back == c
     r, w = np.array([5.0, 50.0, 300.0]), np.array([35.0, 60.0, 95.0])
-    np.testing.assert_array_equal(fit.fitted_law(back)(r, w), fit.fitted_law(c)(r, w))
-    assert fit.fitted_law(back.to_dict())(50.0, 60.0) == fit.fitted_law(c)(50.0, 60.0)
+    np.testing.assert_array_equal(laws.fitted_law(back)(r, w), laws.fitted_law(c)(r, w))
+    assert laws.fitted_law(back.to_dict())(50.0, 60.0) == laws.fitted_law(c)(50.0, 60.0)
 
 
 def test_eq_2_14_as_coefficients_is_the_design_equation():
-    law = fit.fitted_law(fit.eq_2_14_coefficients())
+    law = laws.fitted_law(laws.eq_2_14_coefficients())
     r, w = np.linspace(4.2, 320, 40), np.linspace(33, 96, 40)
     np.testing.assert_allclose(law(r, w), valve_natural_frequency(r, w), rtol=1e-12)
 
@@ -228,7 +315,7 @@ def test_load_coefficients_rejects_other_json(tmp_path):
     p = tmp_path / "x.json"
     p.write_text('{"coefficients": [1]}')
     with pytest.raises(ConfigError, match="format"):
-        fit.load_coefficients(p)
+        laws.load_coefficients(p)
 
 
 def test_run_thesis_study_table_and_eq_2_14_penalty(small_study):
@@ -244,21 +331,21 @@ def test_run_thesis_study_table_and_eq_2_14_penalty(small_study):
 def test_shipped_fitted_law_is_sane_for_the_thesis_car():
     """The refitted law at the medium car (A/Ac = 1/0.0183, omega_2 = sqrt(1200/0.3)) gives about
     the 94 rad/s our simulation finds best there, not eq. 2.14's 65."""
-    law = fit.fitted_law(fit.thesis_study_coefficients())
+    law = laws.fitted_law(laws.thesis_study_coefficients())
     w = law(1.0 / 0.0183, math.sqrt(1200 / 0.3))
     assert 85.0 < w < 105.0
     assert valve_natural_frequency(1.0 / 0.0183, math.sqrt(1200 / 0.3)) == pytest.approx(65.0, abs=2.0)
 
 
-def test_main_writes_results_report_and_a_loadable_law(tmp_path, capsys):
+def test_run_and_write_writes_results_report_and_a_loadable_law(tmp_path):
     import json
 
     import pandas as pd
 
-    ts.main(["--n", "24", "--out", str(tmp_path)])
+    ta.run_and_write(24, out=tmp_path)
     report = json.loads((tmp_path / "report.json").read_text())
-    assert report["combinations"] == 24 and report["recommended"] in ts.CANDIDATES
-    law = fit.fitted_law(fit.load_coefficients(tmp_path / "fitted_law.json"))
+    assert report["combinations"] == 24 and report["recommended"] in ta.CANDIDATES
+    law = laws.fitted_law(laws.load_coefficients(tmp_path / "fitted_law.json"))
     frame = pd.read_parquet(tmp_path / "results.parquet")
     assert np.all(np.isfinite(law(frame["area_ratio"].to_numpy(), frame["wheel_frequency"].to_numpy())))
     assert report["jerk_penalty"]["best of nine"]["p05"] >= 1.0

@@ -8,6 +8,7 @@ import click
 
 from smoothride.commands._options import SEED, UNITS, echo_json, json_option, out_option
 from smoothride.design.equations import MAX_DAMPING_RATIO
+from smoothride.design.laws import LAWS
 from smoothride.units import quantity
 
 
@@ -25,7 +26,7 @@ from smoothride.units import quantity
               help="Av_max / Ac (Figure 9).")
 @click.option("--damping-ratio", default=0.25, show_default=True, type=click.FloatRange(0.0, MAX_DAMPING_RATIO),
               help="Valve damping ratio zeta.")
-@click.option("--law", type=click.Choice(["eq2.14", "fitted"]), default="eq2.14", show_default=True,
+@click.option("--law", type=click.Choice(LAWS), default="eq2.14", show_default=True,
               help="Valve frequency from eq. 2.14 or from its refit to the full-simulation thesis study.")
 @click.option("--law-file", type=click.Path(exists=True, dir_okay=False), default=None,
               help="Coefficients of a fitted law (JSON from the thesis study) for --law fitted.")

@@ -16,7 +16,7 @@ from smoothride.commands._options import out_option
               "table1_2, table4, fig13_14, eq2_14, chapter1, appendixA, appendixB).")
 @click.option("--quick", is_flag=True, help="Coarser sweeps (for tests and a first look).")
 @click.option("--study", "study_dir", type=click.Path(file_okay=False), default="thesis_study", show_default=True,
-              help="Results of `python -m smoothride.studies.thesis_study --out DIR`; linked when present.")
+              help="Results of `smoothride thesis-study --out DIR`; linked when present.")
 def reproduce(out_dir, only, quick, study_dir) -> None:
     """Reproduce the thesis's results in one self-contained HTML report.
 

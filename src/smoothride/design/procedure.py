@@ -194,7 +194,7 @@ def design_valve(
         Override eq. 2.14 [rad/s].
     frequency_law : callable or None
         ``law(A/Ac, omega_2) -> omega_n`` [rad/s] used instead of eq. 2.14 (e.g. the refit of
-        :func:`smoothride.studies.fit.fitted_law`); ``law_name`` says where it came from.
+        :func:`smoothride.design.laws.fitted_law`); ``law_name`` says where it came from.
     law_name : str
         Where ``frequency_law`` came from, for the design sheet's sources.
 

@@ -6,12 +6,10 @@ from dataclasses import dataclass
 
 from smoothride.cars import design_inputs
 from smoothride.design.comparison import CaseResult, ValveCheck, check_valve, compare
+from smoothride.design.laws import law_options
 from smoothride.design.optimize import OVERSHOOT_TOLERANCE, OptimizedDesign, optimize_design
 from smoothride.design.procedure import ValveDesign, design_valve
 from smoothride.vehicles import QuarterCar
-
-#: the frequency laws ``design`` knows: eq. 2.14 as printed, or its refit to the full-simulation study
-LAWS = ("eq2.14", "fitted")
 
 
 @dataclass(frozen=True)
@@ -88,7 +86,7 @@ def design_study(vehicle=None, reference=None, *, law: str = "eq2.14", law_file=
         TOML files (see :func:`smoothride.cars.design_inputs`); default the thesis's car and shock #3.
     law : {"eq2.14", "fitted"}
         Valve frequency from eq. 2.14, or from its refit to the thesis study (``law_file``, or the
-        built-in coefficients).
+        built-in coefficients): :func:`smoothride.design.laws.law_options`.
     law_file : path or None
         JSON coefficients of a fitted law.
     optimize : bool
@@ -106,12 +104,7 @@ def design_study(vehicle=None, reference=None, *, law: str = "eq2.14", law_file=
         The design, its optimisation (or ``None``), the cars, their comparison and the checks.
     """
     car, ref, others = design_inputs(vehicle, reference)
-    if law == "fitted":
-        from smoothride.studies.fit import fitted_law, load_coefficients, thesis_study_coefficients
-
-        coefficients = load_coefficients(law_file) if law_file else thesis_study_coefficients()
-        design_options.update(frequency_law=fitted_law(coefficients),
-                              law_name=f"refit of eq. 2.14 to the thesis study ({law_file or 'built in'})")
+    design_options.update(law_options(law, law_file))
     d = design_valve(car, ref, **design_options)
     optimized = optimize_design(d, travel=design_options.get("travel"), seed=seed) if optimize else None
     cars = {"inertial valve (designed)": d.designed_car}

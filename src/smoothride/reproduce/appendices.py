@@ -209,12 +209,12 @@ def _table5_precision(row) -> tuple[float, float, float]:
 
 
 def design_study_section(folder) -> Section:
-    """The thesis's design study redone (from ``python -m smoothride.studies.thesis_study --out DIR``).
+    """The thesis's design study redone (from ``smoothride thesis-study --out DIR``).
 
     Parameters
     ----------
     folder : str or path-like
-        The folder written by ``python -m smoothride.studies.thesis_study --out DIR`` (its
+        The folder written by ``smoothride thesis-study --out DIR`` (its
         ``report.json``).
 
     Returns

@@ -132,7 +132,7 @@ def summary_entry(sec: Section, seconds: float) -> dict:
 def reproduce(out: Path, keys: list[str], quick: bool = False, progress=None, study: Path | None = None) -> dict:
     """Run the sections ``keys`` and write the report into ``out``; returns the summary.
 
-    With ``study`` (a folder written by ``python -m smoothride.studies.thesis_study --out``)
+    With ``study`` (a folder written by ``smoothride thesis-study --out``)
     holding ``report.json``, a section on the redone design study is added.
 
     Each section's PNGs and CSVs are written as soon as it finishes, and summary.json is

@@ -51,7 +51,7 @@ def _free_port() -> int:
 
 def _serve() -> tuple[object, str]:
     from smoothride.explore.app import start, warm_up
-    from smoothride.explore.state import Workbench
+    from smoothride.explore.design_state import Workbench
 
     bench = Workbench.load()
     warm_up(bench)

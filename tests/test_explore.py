@@ -58,7 +58,7 @@ def _tiny_settings():
 def tiny_benchmark(tmp_path_factory):
     """A benchmark.json of the tiny benchmark, computed as the Concepts view computes one, and the
     progress it reported."""
-    from smoothride.explore.state import compute_benchmark
+    from smoothride.explore.concepts_state import compute_benchmark
 
     seen: list[tuple[float, str]] = []
     results = compute_benchmark(None, _tiny_settings(), progress=lambda share, line: seen.append((share, line)))
@@ -72,7 +72,7 @@ def server():
     pytest.importorskip("panel")
     import smoothride.cli  # noqa: F401 - imported before the server's thread starts (see warm_up)
     from smoothride.explore.app import start, warm_up
-    from smoothride.explore.state import Workbench
+    from smoothride.explore.design_state import Workbench
 
     bench = Workbench.load()
     warm_up(bench)
@@ -129,7 +129,7 @@ def session(server, browser):
 
 def test_an_uploaded_profile_is_read_as_simulate_reads_the_file(tmp_path):
     from smoothride.errors import ConfigError
-    from smoothride.explore.state import profile_from_upload
+    from smoothride.explore.response_state import profile_from_upload
     from smoothride.roads.inputs import read_profile_csv
 
     text = "distance [ft],height [in]\n0,0\n10,0\n10.5,1\n40,1\n"
@@ -153,7 +153,8 @@ def test_every_bad_upload_gets_a_one_line_message(tmp_path):
     """An empty file (Panel hands it over as no value), blank rows, a bad speed: each its one line, the file
     reader's where it reads the same text."""
     from smoothride.errors import ConfigError, ParameterError
-    from smoothride.explore.state import one_line, profile_from_upload
+    from smoothride.explore.common import one_line
+    from smoothride.explore.response_state import profile_from_upload
     from smoothride.roads.inputs import read_profile_csv
 
     short = "ConfigError: profile empty.csv: needs a header and at least two rows of two columns"
@@ -178,7 +179,8 @@ def test_every_bad_upload_gets_a_one_line_message(tmp_path):
 def test_a_picked_front_point_simulated_again_gives_the_benchmarks_numbers(tiny_benchmark):
     """On the one-seed edge the re-simulated run's measures are the front point's, every concept."""
     from smoothride.benchmark.measures import MEASURES
-    from smoothride.explore.state import BenchmarkResults, concept_run
+    from smoothride.explore.benchmark_reader import BenchmarkResults
+    from smoothride.explore.concepts_state import concept_run
 
     results = BenchmarkResults.read(tiny_benchmark[0])
     assert results.car is None  # rebuilt from the document's car table
@@ -203,7 +205,7 @@ def test_a_picked_front_point_simulated_again_gives_the_benchmarks_numbers(tiny_
 def test_the_benchmark_option_opens_the_concepts_view_on_its_file(tiny_benchmark):
     """``smoothride explore --benchmark PATH`` loads the file with the vehicle; each page starts on its fronts."""
     pytest.importorskip("panel")
-    from smoothride.explore.state import Workbench
+    from smoothride.explore.design_state import Workbench
     from smoothride.explore.views import Explorer
 
     bench = Workbench.load(benchmark=tiny_benchmark[0])
@@ -220,7 +222,7 @@ def test_the_benchmark_option_opens_the_concepts_view_on_its_file(tiny_benchmark
 
 
 def test_a_benchmark_computed_here_reports_real_progress(tiny_benchmark):
-    from smoothride.explore.state import benchmark_stages
+    from smoothride.explore.concepts_state import benchmark_stages
 
     shares = [share for share, _ in tiny_benchmark[1]]
     assert len(shares) == benchmark_stages() and shares[-1] == 1.0
@@ -230,7 +232,7 @@ def test_a_benchmark_computed_here_reports_real_progress(tiny_benchmark):
 
 def test_the_optimiser_reports_its_progress():
     from smoothride.design.optimize import optimize_design
-    from smoothride.explore.state import DesignChoice, Workbench
+    from smoothride.explore.design_state import DesignChoice, Workbench
 
     base, _ = Workbench.load().design(DesignChoice())
     shares: list[float] = []
@@ -241,7 +243,8 @@ def test_the_optimiser_reports_its_progress():
 
 def test_a_bad_benchmark_file_gets_a_one_line_message(tmp_path):
     from smoothride.errors import ConfigError
-    from smoothride.explore.state import BenchmarkResults, one_line
+    from smoothride.explore.benchmark_reader import BenchmarkResults
+    from smoothride.explore.common import one_line
 
     cases = {None: "ConfigError: benchmark b.json: the file is empty",
              b"{not json": "ConfigError: benchmark b.json: not JSON (",
@@ -256,7 +259,8 @@ def test_a_bad_benchmark_file_gets_a_one_line_message(tmp_path):
 
 
 def test_the_plotted_samples_keep_every_peak_of_a_long_run():
-    from smoothride.explore.state import DesignChoice, InputChoice, Workbench, plotted_columns, ride, road_for
+    from smoothride.explore.design_state import DesignChoice, Workbench
+    from smoothride.explore.response_state import InputChoice, plotted_columns, ride, road_for
 
     bench = Workbench.load()
     design, _ = bench.design(DesignChoice())

@@ -27,6 +27,6 @@ def explore(vehicle, port, host, no_browser, benchmark) -> None:
     if importlib.util.find_spec("panel") is None:
         raise click.ClickException('smoothride explore needs its optional extra: pip install "smoothride[explore]"')
     from smoothride.explore.app import serve
-    from smoothride.explore.state import Workbench
+    from smoothride.explore.design_state import Workbench
 
     serve(Workbench.load(vehicle, benchmark), port=port, host=host, open_browser=not no_browser)

@@ -12,7 +12,8 @@ import logging
 import socket
 import sys
 
-from smoothride.explore.state import Workbench, one_line
+from smoothride.explore.common import one_line
+from smoothride.explore.design_state import Workbench
 
 #: hosts that only this machine can reach
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
@@ -72,7 +73,8 @@ def warm_up(bench: Workbench) -> None:
     import smoothride.comfort.ride
     import smoothride.design.optimize
     import smoothride.report.text  # noqa: F401
-    from smoothride.explore.state import DesignChoice, ride
+    from smoothride.explore.design_state import DesignChoice
+    from smoothride.explore.response_state import ride
     from smoothride.roads import Step
 
     # What the callbacks import lazily is imported now, in one thread: CPython 3.11 can fail with

@@ -1,7 +1,8 @@
 """The explorer's page: the design controls beside four views (Design, Response, Concepts, Export).
 
 One :class:`Explorer` per browser session holds the controls and the last design and runs; every
-change recomputes through :mod:`smoothride.explore.state` and pushes new data into the plots'
+change recomputes through :mod:`.design_state` and :mod:`.response_state` (the Concepts view through
+:mod:`.concepts_state` and :mod:`.benchmark_reader`) and pushes new data into the plots'
 sources.  Errors become the CLI's one-line message beside the control that caused them.
 """
 
@@ -23,8 +24,23 @@ from bokeh.palettes import Category10_10
 from bokeh.plotting import figure
 from panel.viewable import Viewable
 
-from smoothride.explore import state
-from smoothride.explore.state import DESIGNED, DesignChoice, InputChoice, Workbench
+from smoothride.explore.benchmark_reader import BenchmarkResults
+from smoothride.explore.common import format_metric, one_line, optional_quantity
+from smoothride.explore.concepts_state import CONCEPT_SIGNALS, compute_benchmark, concept_names, concept_run
+from smoothride.explore.design_state import DESIGNED, DesignChoice, Workbench, design_sheet, design_toml
+from smoothride.explore.response_state import (
+    METRIC_COLUMNS,
+    PLOTTED,
+    ROAD_CLASSES,
+    InputChoice,
+    describe_input,
+    figures_png,
+    metrics_rows,
+    plotted_columns,
+    profile_from_upload,
+    ride,
+    road_for,
+)
 from smoothride.roads.inputs import SampledProfile
 
 #: line colours: the designed valve first, then the reference dampers
@@ -166,7 +182,7 @@ class Explorer:
                                                **text),
             "duration": pn.widgets.TextInput(**_label("duration"), value="10 s", css_classes=["sr-duration"], **text),
         }
-        self.road_class = pn.widgets.Select(**_label("ISO 8608 class"), options=list(state.ROAD_CLASSES), value="C",
+        self.road_class = pn.widgets.Select(**_label("ISO 8608 class"), options=list(ROAD_CLASSES), value="C",
                                             css_classes=["sr-class"])
         self.upload = pn.widgets.FileInput(accept=".csv,text/csv", multiple=False, css_classes=["sr-upload"])
         self.profile: SampledProfile | None = None
@@ -195,12 +211,12 @@ class Explorer:
 
     def _build_figures(self) -> None:
         names = [DESIGNED, *self.bench.others]
-        self.sources = {name: ColumnDataSource({"t": [], **{k: [] for k in state.PLOTTED
+        self.sources = {name: ColumnDataSource({"t": [], **{k: [] for k in PLOTTED
                                                             if k != "valve_opening" or name == DESIGNED}},
                                                name=f"run:{name}") for name in names}
         self.figures = {}
         x_range = Range1d(start=0.0, end=1.3)
-        for signal, label in state.PLOTTED.items():
+        for signal, label in PLOTTED.items():
             fig = figure(height=260, sizing_mode="stretch_width", x_range=x_range, title=label,
                          x_axis_label="time [s]", y_axis_label=label, tools="pan,wheel_zoom,box_zoom,reset,save",
                          name=f"figure:{signal}", output_backend="canvas")
@@ -218,7 +234,7 @@ class Explorer:
     def _build_concepts(self) -> None:
         """The Concepts view's widgets: the benchmark's source (upload, compute), the road selector, the
         fronts plot (a tap picks a point), the picked point's response plots and tables."""
-        self.results: state.BenchmarkResults | None = None
+        self.results: BenchmarkResults | None = None
         self.bench_upload = pn.widgets.FileInput(accept=".json,application/json", multiple=False,
                                                  css_classes=["sr-benchmark-upload"])
         self.bench_compute = pn.widgets.Button(**_label("compute a --quick benchmark here (about a minute)"),
@@ -231,7 +247,7 @@ class Explorer:
         self.concept_seed = pn.widgets.Select(**_label("seed"), options=[0], visible=False,
                                               css_classes=["sr-concept-seed"], width=100)
         # one renderer per concept (a legend entry and a colour each, fixed across benchmarks)
-        names = state.concept_names()
+        names = concept_names()
         self._concept_colours = {name: Category10_10[i % 10] for i, name in enumerate(names)}
         self.front_sources = {name: ColumnDataSource({"point": [], "tire_load_ratio": [], "comfort": [],
                                                       "peak_travel": []}, name=f"front:{name}") for name in names}
@@ -254,11 +270,11 @@ class Explorer:
         fig.legend.click_policy = "hide"
         fig.add_layout(fig.legend[0], "right")  # beside the plot: no point hidden under it
         self.fronts_figure = fig
-        self.concept_sources = {name: ColumnDataSource({"t": [], **{k: [] for k in state.CONCEPT_SIGNALS}},
+        self.concept_sources = {name: ColumnDataSource({"t": [], **{k: [] for k in CONCEPT_SIGNALS}},
                                                        name=f"concept:{name}") for name in ("tuned", "reference")}
         x_range = Range1d(start=0.0, end=1.0)
         self.concept_figures = []
-        for signal, label in state.CONCEPT_SIGNALS.items():
+        for signal, label in CONCEPT_SIGNALS.items():
             f = figure(height=220, sizing_mode="stretch_width", x_range=x_range, title=label, x_axis_label="time [s]",
                        y_axis_label=label, tools="pan,wheel_zoom,box_zoom,reset,save", name=f"figure:concept:{signal}",
                        output_backend="canvas")
@@ -282,7 +298,7 @@ class Explorer:
         if self.bench.benchmark is not None:
             self._show_benchmark(self.bench.benchmark)
 
-    def _show_benchmark(self, results: state.BenchmarkResults) -> None:
+    def _show_benchmark(self, results: BenchmarkResults) -> None:
         """Show ``results``: its roads in the selector, the first road's fronts."""
         self.results = results
         roads = results.roads()
@@ -325,7 +341,7 @@ class Explorer:
                 self._quiet = False
             self._picked = None
             for source in self.concept_sources.values():
-                source.data = {"t": [], **{k: [] for k in state.CONCEPT_SIGNALS}}
+                source.data = {"t": [], **{k: [] for k in CONCEPT_SIGNALS}}
             self.concept_title.object = "<small>Pick a point on a front to see its time response.</small>"
             self.concept_parameters.object = self.concept_measures.object = ""
 
@@ -352,21 +368,20 @@ class Explorer:
         key = self.road_case.value
         self.messages["concepts"].object = ""
         try:
-            run = state.concept_run(self.results, key, concept, index, self.concept_seed.value)
+            run = concept_run(self.results, key, concept, index, self.concept_seed.value)
             point = self.results.point(key, concept, index)
         except Exception as exc:  # noqa: BLE001 - one line beside the view
-            self.messages["concepts"].object = html.escape(state.one_line(exc))
+            self.messages["concepts"].object = html.escape(one_line(exc))
             return
         measure, label = self.results.comfort(key)
         with pn.io.hold():
-            self.concept_sources["tuned"].data = state.plotted_columns(run.response, signals=state.CONCEPT_SIGNALS)
-            self.concept_sources["reference"].data = state.plotted_columns(run.reference,
-                                                                           signals=state.CONCEPT_SIGNALS)
+            self.concept_sources["tuned"].data = plotted_columns(run.response, signals=CONCEPT_SIGNALS)
+            self.concept_sources["reference"].data = plotted_columns(run.reference, signals=CONCEPT_SIGNALS)
             self.concept_x_range.start, self.concept_x_range.end = 0.0, float(run.response.time[-1])
             self.concept_title.object = html.escape(
                 f"{concept}, front point {index} on {key}, seed {run.seed}: {label.split(' [')[0]} of this run "
                 f"{getattr(run.measures, measure):.4g} (the benchmark's mean over the seeds: "
-                f"{state.format_metric(float(point[measure]))})")
+                f"{format_metric(float(point[measure]))})")
             self.concept_parameters.object = ("<b>Tuned parameters</b>" + _table_html(
                 ("parameter", "value", "SI unit"), self.results.parameter_rows(concept, point)))
             self.concept_measures.object = ("<b>Benchmark measures (mean over the seeds)</b>" + _table_html(
@@ -377,10 +392,10 @@ class Explorer:
             return
         self.messages["concepts"].object = ""
         try:
-            results = state.BenchmarkResults.from_upload(self.bench_upload.value,
-                                                         self.bench_upload.filename or "benchmark.json")
+            results = BenchmarkResults.from_upload(self.bench_upload.value,
+                                                   self.bench_upload.filename or "benchmark.json")
         except Exception as exc:  # noqa: BLE001 - the user's file: one line, no traceback
-            self.messages["concepts"].object = html.escape(state.one_line(exc))
+            self.messages["concepts"].object = html.escape(one_line(exc))
             return
         self._show_benchmark(results)
 
@@ -390,10 +405,10 @@ class Explorer:
         self.messages["concepts"].object = ""
         self.bench_status.object = "running the quick benchmark: the reference damper on every road ..."
         try:
-            results = await _with_progress(lambda report: state.compute_benchmark(self.bench.path, progress=report),
+            results = await _with_progress(lambda report: compute_benchmark(self.bench.path, progress=report),
                                            self.bench_progress, self.bench_status)
         except Exception as exc:  # noqa: BLE001 - shown as one line
-            self.messages["concepts"].object = html.escape(state.one_line(exc))
+            self.messages["concepts"].object = html.escape(one_line(exc))
             return
         finally:
             self.bench_compute.disabled = False
@@ -441,13 +456,13 @@ class Explorer:
             return  # cleared, nothing chosen
         name = self.upload.filename or "upload.csv"
         try:  # an empty file comes as no value: profile_from_upload gives it the message of a short file
-            self.profile = state.profile_from_upload(self.upload.value, name, self.inputs["road_speed"].value)
+            self.profile = profile_from_upload(self.upload.value, name, self.inputs["road_speed"].value)
             self.profile_note.object = (f"{html.escape(name)}: {self.profile.times.size} samples, "
                                         f"{self.profile.end_time:.3g} s")
         except Exception as exc:  # noqa: BLE001 - any failure is the user's file: one line, no traceback
             self.profile = None
             self.profile_note.object = ""
-            self.messages["input"].object = html.escape(state.one_line(exc))
+            self.messages["input"].object = html.escape(one_line(exc))
             return
         if self.kind.value != "profile":
             self.kind.value = "profile"  # runs through _show_inputs
@@ -470,7 +485,7 @@ class Explorer:
                 lambda report: optimize_design(base, travel=choice.travel, seed=0, progress=report), self.progress)
         except Exception as exc:  # noqa: BLE001 - shown as one line
             self.messages["optimise"].styles = {"color": "#b00020", "font-size": "12px"}
-            self.messages["optimise"].object = html.escape(state.one_line(exc))
+            self.messages["optimise"].object = html.escape(one_line(exc))
             return
         finally:
             self.optimise.disabled = False
@@ -503,9 +518,9 @@ class Explorer:
                 ("mass", self.mass, "kg", "--valve-mass", "valve_mass"),
                 ("step", self.step, "m", "--step", "design_step")):
             try:
-                fields[name] = state.optional_quantity(text_widget.value, unit, label)
+                fields[name] = optional_quantity(text_widget.value, unit, label)
             except Exception as exc:  # noqa: BLE001 - the CLI's one line, beside the control
-                self.messages[key].object = html.escape(state.one_line(exc))
+                self.messages[key].object = html.escape(one_line(exc))
                 return None
         design_step = fields["design_step"]
         if design_step is None:
@@ -526,10 +541,10 @@ class Explorer:
         try:
             design, notes = self.bench.design(choice)
         except Exception as exc:  # noqa: BLE001 - the design procedure's message, beside the last control moved
-            self.messages[self._last_control].object = html.escape(state.one_line(exc))
+            self.messages[self._last_control].object = html.escape(one_line(exc))
             return
         self.design = design
-        self.sheet.object = _table_html(("parameter", "value", "SI unit", "source"), state.design_sheet(design))
+        self.sheet.object = _table_html(("parameter", "value", "SI unit", "source"), design_sheet(design))
         items = "".join(f"<li>{html.escape(n)}</li>" for n in notes)
         self.notes.object = f"<b>Warnings</b><ul>{items}</ul>" if items else ""
         self.refresh_response(start)
@@ -551,27 +566,27 @@ class Explorer:
                              duration=text["duration"])
         key = (replace(choice, profile=None), id(choice.profile))
         try:
-            road, duration = state.road_for(choice)
+            road, duration = road_for(choice)
             if key != self._reference_key:  # the reference dampers run again only when the input changes
-                self._reference_runs = state.ride(self.bench.others, road, duration)
-                self._reference_rows = state.metrics_rows(self._reference_runs, self.bench.others)
+                self._reference_runs = ride(self.bench.others, road, duration)
+                self._reference_rows = metrics_rows(self._reference_runs, self.bench.others)
                 self._reference_key = None
             designed = {DESIGNED: self.design.designed_car}
-            runs = state.ride(designed, road, duration)
-            rows = state.metrics_rows(runs, designed) + self._reference_rows
+            runs = ride(designed, road, duration)
+            rows = metrics_rows(runs, designed) + self._reference_rows
         except Exception as exc:  # noqa: BLE001 - one line beside the input controls
-            self.messages["input"].object = html.escape(state.one_line(exc))
+            self.messages["input"].object = html.escape(one_line(exc))
             return
         changed = [DESIGNED] + (list(self.bench.others) if self._reference_key is None else [])
         self._reference_key = key
         self.responses, self.input_choice = {**runs, **self._reference_runs}, choice
         with pn.io.hold():
             for name in changed:
-                self.sources[name].data = state.plotted_columns(self.responses[name])
+                self.sources[name].data = plotted_columns(self.responses[name])
             self.x_range.start, self.x_range.end = 0.0, float(duration)
-            self.metrics.object = _table_html(("damper", *state.METRIC_COLUMNS),
-                                              [(row[0], *map(state.format_metric, row[1:])) for row in rows])
-            self.title.object = f"<b>{html.escape(state.describe_input(choice))}</b>, {duration:.3g} s"
+            self.metrics.object = _table_html(("damper", *METRIC_COLUMNS),
+                                              [(row[0], *map(format_metric, row[1:])) for row in rows])
+            self.title.object = f"<b>{html.escape(describe_input(choice))}</b>, {duration:.3g} s"
         self.update_seconds = time.perf_counter() - start
         self.timing.object = f"computed in {self.update_seconds * 1e3:.0f} ms"
 
@@ -666,7 +681,7 @@ class Explorer:
         preview = pn.pane.HTML("", css_classes=["sr-toml-preview"], sizing_mode="stretch_width")
 
         def show_preview(event=None):
-            text = state.design_toml(self.design, self.bench.others)
+            text = design_toml(self.design, self.bench.others)
             preview.object = f"<pre style='font-size:12px'>{html.escape(text)}</pre>"
 
         show = pn.widgets.Button(**_label("show the TOML"), css_classes=["sr-show-toml"])
@@ -678,10 +693,10 @@ class Explorer:
                          "server.</p>"), pn.Row(toml, png, show), preview, sizing_mode="stretch_width", name="Export")
 
     def _toml_file(self):
-        return io.StringIO(state.design_toml(self.design, self.bench.others))
+        return io.StringIO(design_toml(self.design, self.bench.others))
 
     def _png_file(self):
-        return io.BytesIO(state.figures_png(self.responses, state.describe_input(self.input_choice)))
+        return io.BytesIO(figures_png(self.responses, describe_input(self.input_choice)))
 
     def view(self) -> pn.Column:
         """The whole page: the controls beside the four views' tabs.

@@ -4,7 +4,7 @@
 
 Reports the wall time of the reference runs, of each concept's tuning job (its batch screen and its
 history runs apart) and of the whole run, with the CPU model and core count; with ``--workers`` the
-concepts' tuning jobs go to a local Dask cluster (smoothride.studies.engine.Dask).  ``--optimisers``
+concepts' tuning jobs go to a local Dask cluster (smoothride.parallel.Dask).  ``--optimisers``
 tunes the skyhook concept (3 parameters) on ISO 8608 C at 80 km/h (2 seeds, 4 s) both ways on the
 batch kernel's proxies (r.m.s. acceleration and peak tyre load, peak travel <= the reference's):
 NSGA-II (pymoo, population 16, 8 generations: 128 cases, one batch call per generation and seed) and
@@ -19,20 +19,137 @@ import json
 import sys
 import time
 
+import numpy as np
+
+from smoothride.benchmark.tuning import finite_or_inf, non_dominated, screen, sobol_points, sweep_cars
+from smoothride.errors import ParameterError
+
+
+def hypervolume_2d(objectives, reference) -> float:
+    """The area dominated by the rows of ``objectives`` (two, minimised) and bounded by ``reference``.
+
+    Parameters
+    ----------
+    objectives : array_like
+        Shape (n, 2) [units of the objectives].
+    reference : sequence of float
+        The bounding point, worse than any point counted [the same units].
+
+    Returns
+    -------
+    float
+        The area [product of the two units].
+    """
+    f = np.asarray(objectives, dtype=float).reshape(-1, 2)
+    f = f[np.all(np.isfinite(f), axis=1) & (f[:, 0] < reference[0]) & (f[:, 1] < reference[1])]
+    f = f[non_dominated(f)]
+    f = f[np.argsort(f[:, 0])]
+    area, ceiling = 0.0, reference[1]
+    for x, y in f:
+        if y < ceiling:
+            area += (reference[0] - x) * (ceiling - y)
+            ceiling = y
+    return float(area)
+
+
+def nsga2_screen(car, concept, road_case, travel_limit: float, population: int = 32,
+                 generations: int = 8, seed: int = 0) -> tuple[np.ndarray, int, float]:
+    """NSGA-II (pymoo) on the batch kernel's proxies: minimise r.m.s. acceleration and peak tyre load
+    subject to peak travel <= ``travel_limit``, one batch call per generation.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The car.
+    concept : Concept
+        The concept tuned.
+    road_case : RoadCase
+        The one road it is tuned on.
+    travel_limit : float
+        Peak travel allowed [m].
+    population : int
+        Population size.
+    generations : int
+        Generations.
+    seed : int
+        pymoo's seed.
+
+    Returns
+    -------
+    objectives : ndarray
+        Shape (n, 2) of every feasible evaluation: r.m.s. acceleration [m/s^2], peak tyre load ratio [-].
+    evaluations : int
+        Cases simulated.
+    seconds : float
+        Wall time [s].
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
+
+    seen: list[np.ndarray] = []
+
+    class _Tuning(Problem):
+        def __init__(self):
+            super().__init__(n_var=len(concept.parameters), n_obj=2, n_ieq_constr=1, xl=0.0, xu=1.0)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            _, cars = sweep_cars(car, concept, x)
+            if len(cars) != len(x):
+                raise ParameterError(f"{concept.name}: a point of NSGA-II made no valid damper")
+            proxy = screen(cars, road_case)
+            seen.append(proxy)
+            out["F"] = finite_or_inf(proxy[:, :2])
+            out["G"] = finite_or_inf(proxy[:, 2:3] - travel_limit)
+
+    t0 = time.perf_counter()
+    minimize(_Tuning(), NSGA2(pop_size=population), ("n_gen", generations), seed=seed, verbose=False)
+    seconds = time.perf_counter() - t0
+    every = np.concatenate(seen)
+    return every[every[:, 2] <= travel_limit, :2], int(every.shape[0]), seconds
+
+
+def sweep_screen(car, concept, road_case, travel_limit: float, exponent: int,
+                 seed: int = 0) -> tuple[np.ndarray, int, float]:
+    """The Sobol sweep's counterpart of :func:`nsga2_screen`: 2**exponent points in one batch call.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The car.
+    concept : Concept
+        The concept tuned.
+    road_case : RoadCase
+        The road.
+    travel_limit : float
+        Peak travel allowed [m].
+    exponent : int
+        log2 of the points.
+    seed : int
+        Sobol scrambling seed.
+
+    Returns
+    -------
+    objectives : ndarray
+        Feasible points' r.m.s. acceleration [m/s^2] and peak tyre load ratio [-].
+    evaluations : int
+        Cases simulated.
+    seconds : float
+        Wall time [s].
+    """
+    t0 = time.perf_counter()
+    _, cars = sweep_cars(car, concept, sobol_points(len(concept.parameters), exponent, seed))
+    proxy = screen(cars, road_case)
+    seconds = time.perf_counter() - t0
+    return proxy[proxy[:, 2] <= travel_limit, :2], len(cars), seconds
+
 
 def optimisers() -> None:
     from smoothride.benchmark import benchmark_car
     from smoothride.benchmark.roads import KM_H, RoadCase
-    from smoothride.benchmark.tuning import (
-        concept_of,
-        evaluate,
-        hypervolume_2d,
-        non_dominated,
-        nsga2_screen,
-        screen,
-        sweep_screen,
-    )
+    from smoothride.benchmark.tuning import concept_of, evaluate
 
+    assert hypervolume_2d([[1, 2], [2, 1]], (3, 3)) == 3.0  # two 2x1 boxes overlapping in 1x1
     car, _ = benchmark_car("thesis")
     road = RoadCase("iso8608:C", "iso8608:C", 80 * KM_H, 4.0, (0, 1))
     limit = evaluate(car, road)[0].peak_travel
@@ -66,7 +183,7 @@ def main(argv=None) -> int:
         optimisers()
         return 0
     from smoothride.benchmark import benchmark_car, full_settings, quick_settings, run_benchmark
-    from smoothride.studies.engine import Dask
+    from smoothride.parallel import Dask
 
     car, name = benchmark_car(args.car)
     settings = quick_settings(args.seeds or 2) if args.quick else full_settings(args.seeds or 5)

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from smoothride import parallel
 from smoothride.resources import cpu_model
 from smoothride.studies import engine
 from smoothride.studies.spec import parse_study
@@ -58,12 +59,13 @@ def timed(s, executor=None) -> float:
 
 def kernel_calls(s):
     """The sweep's cases packed (outside the timing), one ``integrate_batch`` call per chunk."""
+    from smoothride.batch import pack_columns
     from smoothride.kernel.batch import integrate_batch
+    from smoothride.parameters import sizing_options
     from smoothride.solvers.modes import row_steps
     from smoothride.solvers.packing import rest_state
     from smoothride.solvers.steps import step_counts
     from smoothride.studies.cases import base_car, road
-    from smoothride.studies.columns import pack_columns, sizing_options
 
     car, the_road = base_car(s.raw), road(s.raw)
     travel, step = sizing_options(s.raw)
@@ -87,9 +89,9 @@ def kernel_calls(s):
 def case_by_case(s):
     """The path sweeps took before the columns: a car per case (``apply``), then ``simulate_batch``
     per chunk (no Parquet, no manifest: a lower bound of that sweep's cost)."""
+    from smoothride.parameters import apply
     from smoothride.simulation import simulate_batch
     from smoothride.studies.cases import base_car, road
-    from smoothride.studies.columns import apply
 
     car, the_road = base_car(s.raw), road(s.raw)
 
@@ -147,7 +149,7 @@ def main() -> None:
     if args.dask_cases:
         s = study(args.dask_cases)
         t_in = timed(s)
-        ex = engine.Dask(workers=2)
+        ex = parallel.Dask(workers=2)
         try:
             timed(study(200, 100), ex)  # warm the workers
             t_dask = timed(s, ex)

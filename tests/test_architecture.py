@@ -93,8 +93,7 @@ FLOORS = (
     # what a run is judged by
     ("metrics and frequency", ("smoothride.comfort", "smoothride.frequency", "smoothride.lab")),
     # the jobs built on runs: the design workflow, studies, the benchmark, identification
-    ("workflows", ("smoothride.design.study", "smoothride.design.optimize", "smoothride.design.comparison",
-                   "smoothride.studies", "smoothride.benchmark", "smoothride.identify")),
+    ("workflows", ("smoothride.designer", "smoothride.studies", "smoothride.benchmark", "smoothride.identify")),
     ("reports", ("smoothride.report", "smoothride.reproduce")),
     ("front doors", ("smoothride.explore", "smoothride.commands", "smoothride.cli", "smoothride.schemas.__main__",
                      "smoothride")),

@@ -23,7 +23,6 @@ from smoothride.benchmark.run import BenchmarkSettings
 from smoothride.benchmark.tuning import (
     TuningSettings,
     concept_of,
-    hypervolume_2d,
     non_dominated,
     nondominated_layers,
 )
@@ -80,10 +79,6 @@ def test_non_dominated_keeps_exactly_the_pareto_set():
     assert non_dominated(f).tolist() == [True, True, True, False, True, False, False, False]
     layers = nondominated_layers(f, 5)
     assert set(layers[:4]) == {0, 1, 2, 4} and layers[4] == 3
-
-
-def test_hypervolume_of_a_staircase():
-    assert hypervolume_2d([[1, 2], [2, 1]], (3, 3)) == pytest.approx(2 + 2 - 1)  # two 2x1 boxes overlapping in 1x1
 
 
 def test_every_concept_builds_at_the_corners_of_its_box():

@@ -11,8 +11,8 @@ import pytest
 
 import smoothride as sr
 from smoothride.design import equations as eq
-from smoothride.design.optimize import OVERSHOOT_TOLERANCE, optimize_design
 from smoothride.design.procedure import closed_valve_energy_ratio, design_valve
+from smoothride.designer.optimize import OVERSHOOT_TOLERANCE, optimize_design
 from smoothride.frequency import sine_steady_state
 from smoothride.presets import thesis_car, thesis_shock
 from smoothride.solvers.packing import damper_force
@@ -199,7 +199,7 @@ def test_design_without_arguments_prints_sheet_and_comparison(tmp_path):
 
 
 def test_design_checks_closed_form_and_too_fast_rule(thesis_design):
-    from smoothride.design.comparison import check_valve
+    from smoothride.designer.comparison import check_valve
 
     check = check_valve(thesis_design.designed_car, thesis_design.design_step)
     assert abs(check.closed_form_error_percent) < 1.0  # the closed form's first peak (Appendix C)

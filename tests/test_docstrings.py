@@ -211,7 +211,7 @@ def _check_class(where: str, cls) -> list[str]:
     if parsed is None:
         return problems
     if fields is None:  # an ordinary class documents its own __init__'s parameters, numpydoc's way
-        init = vars(cls).get("__init__")
+        init = None if getattr(cls, "_is_protocol", False) else vars(cls).get("__init__")  # a Protocol: typing's
         return problems + (_parameter_problems(where, init, parsed) if inspect.isfunction(init) else [])
     entries = parsed["Parameters"] + parsed["Attributes"]
     documented = [n for p in entries for n in _names(p)]

@@ -231,7 +231,7 @@ def test_a_benchmark_computed_here_reports_real_progress(tiny_benchmark):
 
 
 def test_the_optimiser_reports_its_progress():
-    from smoothride.design.optimize import optimize_design
+    from smoothride.designer.optimize import optimize_design
     from smoothride.explore.design_state import DesignChoice, Workbench
 
     base, _ = Workbench.load().design(DesignChoice())

@@ -40,10 +40,10 @@ class FakeResponse:
 def pages(tmp_path_factory) -> dict[str, str]:
     """The four pages, written with the hostile string wherever a user can put a string."""
     from smoothride.cars import design_inputs
-    from smoothride.design.comparison import check_valve, compare
-    from smoothride.design.optimize import OptimizedDesign
     from smoothride.design.procedure import design_valve
-    from smoothride.design.study import DesignStudy
+    from smoothride.designer.comparison import check_valve, compare
+    from smoothride.designer.job import DesignStudy
+    from smoothride.designer.optimize import OptimizedDesign
 
     out = tmp_path_factory.mktemp("report")
     car, reference, others = design_inputs(None, None)  # the thesis's car against shock #3, as `smoothride design`

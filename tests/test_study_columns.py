@@ -1,4 +1,4 @@
-"""The columnar batch entry point (studies.columns): a table of parameters in, a table of metrics
+"""The columnar batch entry point (batch): a table of parameters in, a table of metrics
 out, to the bit as the case-by-case path (a car per case through run_batch)."""
 
 from __future__ import annotations
@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 
 import smoothride as sr
+from smoothride.batch import pack_columns, run_columns, run_fields
 from smoothride.identify.parameters import base_value
+from smoothride.parameters import PARAMETERS, apply
 from smoothride.presets import thesis_car
 from smoothride.response import Summary
 from smoothride.solvers.fixed_step import run_batch
 from smoothride.solvers.packing import pack_many
-from smoothride.studies.columns import apply, pack_columns, run_columns, run_fields
-from smoothride.studies.spec import PARAMETERS
 
 ROAD = sr.Step(0.0254)
 NAME_SETS = [
@@ -96,11 +96,11 @@ def test_a_base_car_without_valve_refuses_valve_columns_case_by_case():
 
 @pytest.mark.parametrize("travel", [None, 0.3 * 0.0254], ids=["needed-travel", "own-travel"])
 def test_the_optimisers_candidate_columns_run_as_their_designed_cars_to_the_bit(travel):
-    """design.optimize runs its candidates as columns (run_fields on the designed car, the valve
+    """designer.optimize runs its candidates as columns (run_fields on the designed car, the valve
     sized by travel_sizing): every packed row and summary metric equals that of the car of the
     candidate's design (_candidate, sized_valve), on the step and the sine it is judged on."""
-    from smoothride.design.optimize import _candidate, _candidate_fields
     from smoothride.design.procedure import design_valve
+    from smoothride.designer.optimize import _candidate, _candidate_fields
     from smoothride.presets import thesis_shock
     from smoothride.solvers.packing import pack, write_columns
 
@@ -192,11 +192,11 @@ def test_tables_run_together_give_each_tables_run_columns(monkeypatch):
     frequency that would need billions of steps, a sampled road."""
     import pandas as pd
 
-    from smoothride.studies import columns
-    from smoothride.studies.columns import run_columns_together
+    from smoothride import batch
+    from smoothride.batch import run_columns_together
 
     alone = []
-    monkeypatch.setattr(columns, "run_columns", lambda car, t, *a, **k: alone.append(id(t))
+    monkeypatch.setattr(batch, "run_columns", lambda car, t, *a, **k: alone.append(id(t))
                         or run_columns(car, t, *a, **k))
     one, three = thesis_car(1), thesis_car(3)
     table = _table(one, ("vehicle.sprung_mass", "valve.natural_frequency"), 3, seed=2)

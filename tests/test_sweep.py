@@ -16,8 +16,9 @@ import pandas as pd
 import pytest
 
 import smoothride as sr
+from smoothride import parallel
 from smoothride.presets import thesis_car
-from smoothride.studies import engine
+from smoothride.studies import engine, lock, store
 from smoothride.studies.cases import apply
 from smoothride.studies.spec import load_study, parse_study
 
@@ -98,17 +99,17 @@ def test_a_killed_write_leaves_no_temporary_behind(tmp_path):
     gone = subprocess.Popen([sys.executable, "-c", "pass"])
     gone.wait()
     names = {
-        "stale": f".chunk-000001.parquet.{engine._HOST}.{gone.pid}.tmp",
-        "own id": f".chunk-000004.parquet.{engine._HOST}.{os.getpid()}.tmp",
-        "live": f".chunk-000002.parquet.{engine._HOST}.{os.getppid()}.tmp",
+        "stale": f".chunk-000001.parquet.{lock.HOST}.{gone.pid}.tmp",
+        "own id": f".chunk-000004.parquet.{lock.HOST}.{os.getpid()}.tmp",
+        "live": f".chunk-000002.parquet.{lock.HOST}.{os.getppid()}.tmp",
         "other host": f".chunk-000003.parquet.elsewhere-0.{gone.pid}.tmp",
-        "odd digits": f".chunk-000005.parquet.{engine._HOST}.\u00b2\u00b3.tmp",
-        "huge pid": f".chunk-000006.parquet.{engine._HOST}.99999999999999999999.tmp",
-        "too many digits": f".chunk-000007.parquet.{engine._HOST}.9999999999.tmp",
+        "odd digits": f".chunk-000005.parquet.{lock.HOST}.\u00b2\u00b3.tmp",
+        "huge pid": f".chunk-000006.parquet.{lock.HOST}.99999999999999999999.tmp",
+        "too many digits": f".chunk-000007.parquet.{lock.HOST}.9999999999.tmp",
     }
     for name in names.values():
         (chunks / name).write_bytes(b"half a chunk")
-    engine.prepare(study, out)
+    store.prepare(study, out)
     left = {label for label, name in names.items() if (chunks / name).exists()}
     assert left == {"live", "other host", "odd digits", "huge pid", "too many digits"}
 
@@ -137,13 +138,13 @@ def test_dask_local_cluster_equals_in_process_and_survives_a_killed_worker(tmp_p
     pytest.importorskip("dask.distributed")
     study = load_study(_study(tmp_path, chunk=2, n_freq=10))
     engine.run(study, tmp_path / "local")
-    executor = engine.Dask(workers=2)
+    executor = parallel.Dask(workers=2)
     try:
         first = {"killed": False}
         real_map = executor.map
 
-        def map_and_kill(raw_json, indices):
-            for item in real_map(raw_json, indices):
+        def map_and_kill(fn, jobs):
+            for item in real_map(fn, jobs):
                 if not first["killed"]:  # kill one worker process after the first result
                     nanny = next(iter(executor._cluster.workers.values()))
                     os.kill(nanny.process.process.pid, signal.SIGKILL)

@@ -20,7 +20,8 @@ import pyarrow.parquet as pq
 import pytest
 
 import smoothride as sr
-from smoothride.studies import engine, read_results
+from smoothride import parallel
+from smoothride.studies import engine, lock, read_results, store
 from smoothride.studies.spec import load_study, parse_study
 from tests.conftest import run_cli
 
@@ -100,8 +101,8 @@ def test_the_manifest_is_written_once_a_while_and_lists_every_chunk_however_the_
     computes only what is left)."""
     study, _, results = finished
     writes = []
-    original = engine._write_manifest
-    monkeypatch.setattr(engine, "_write_manifest", lambda out, m, e: (writes.append(len(e)), original(out, m, e)))
+    original = store.write_manifest
+    monkeypatch.setattr(store, "write_manifest", lambda out, m, e: (writes.append(len(e)), original(out, m, e)))
     monkeypatch.setattr(engine, "MANIFEST_SECONDS", 3600.0)
     assert engine.run(study, tmp_path / "whole") == 3
     assert writes == [0, 3]  # the new manifest, then once at the end
@@ -143,7 +144,7 @@ def test_manifest_records_each_chunk_and_every_unit(finished):
 
 def test_truncated_chunk_is_recomputed(copy):
     study, out, results = copy
-    path = engine.chunk_path(out, 1)
+    path = store.chunk_path(out, 1)
     path.write_bytes(path.read_bytes()[:-100])
     assert engine.status(out)["chunks_damaged"] == 1
     _rerun(study, out, results, recomputed=1)
@@ -152,7 +153,7 @@ def test_truncated_chunk_is_recomputed(copy):
 def test_chunk_with_flipped_bytes_is_recomputed(copy):
     """Same length, one byte changed in the data (a footer check alone would not see it)."""
     study, out, results = copy
-    path = engine.chunk_path(out, 0)
+    path = store.chunk_path(out, 0)
     data = bytearray(path.read_bytes())
     data[len(data) // 3] ^= 0xFF
     path.write_bytes(bytes(data))
@@ -163,7 +164,7 @@ def test_chunk_with_flipped_bytes_is_recomputed(copy):
 
 def test_deleted_chunk_is_recomputed(copy):
     study, out, results = copy
-    engine.chunk_path(out, 2).unlink()
+    store.chunk_path(out, 2).unlink()
     assert "1 chunks damaged or missing" in engine.status_line(engine.status(out))
     _rerun(study, out, results, recomputed=1)
 
@@ -180,14 +181,14 @@ def test_stray_files_in_chunks_are_ignored(copy):
     shutil.copy(chunks / "chunk-000002.parquet", chunks / "chunk-000007.parquet")  # beyond the study
     pd.testing.assert_frame_equal(read_results(out), results)
     assert engine.status(out)["files_ignored"] == 4
-    assert len(glob.glob(str(chunks / engine.CHUNK_GLOB))) == 4  # only the out-of-range copy slips in
+    assert len(glob.glob(str(chunks / store.CHUNK_GLOB))) == 4  # only the out-of-range copy slips in
     _rerun(study, out, results, recomputed=0)
 
 
 def test_deleted_manifest_is_rebuilt_from_the_verified_chunks(copy):
     study, out, results = copy
     (out / "manifest.json").unlink()
-    engine.chunk_path(out, 1).write_bytes(b"PAR1 half a chunk")
+    store.chunk_path(out, 1).write_bytes(b"PAR1 half a chunk")
     with pytest.raises(sr.ConfigError, match=r"no manifest\.json"):
         engine.status(out)
     _rerun(study, out, results, recomputed=1)  # chunks 0 and 2 kept after reading them
@@ -207,9 +208,9 @@ def test_manifest_entry_whose_hash_mismatches_is_recomputed(copy):
     manifest = json.loads((out / "manifest.json").read_text())
     manifest["chunks"][1]["sha256"] = "0" * 64
     (out / "manifest.json").write_text(json.dumps(manifest))
-    before = engine.chunk_path(out, 1).stat().st_ino
+    before = store.chunk_path(out, 1).stat().st_ino
     _rerun(study, out, results, recomputed=1)
-    assert engine.chunk_path(out, 1).stat().st_ino != before  # written again
+    assert store.chunk_path(out, 1).stat().st_ino != before  # written again
 
 
 def test_folder_without_manifest_holding_another_studys_chunks_is_refused(copy, tmp_path):
@@ -239,11 +240,11 @@ def test_referenced_config_is_resolved_from_the_study_file_and_its_change_refuse
 
 def test_second_sweep_is_refused_while_the_lock_is_held_and_a_dead_holders_lock_taken_over(copy):
     study, out, results = copy
-    engine.chunk_path(out, 0).unlink()
+    store.chunk_path(out, 0).unlink()
     holder = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
     try:
-        lock = {"pid": holder.pid, "host": engine._HOST, "started": "now"}
-        (out / engine.LOCK).write_text(json.dumps(lock))
+        held = {"pid": holder.pid, "host": lock.HOST, "started": "now"}
+        (out / lock.LOCK).write_text(json.dumps(held))
         with pytest.raises(sr.ConfigError, match=f"in use by another sweep \\(pid {holder.pid}"):
             engine.run(study, out)
         _one_line(run_cli("sweep", _study_file(out.parent / "s"), "--out", out), "in use by another sweep")
@@ -251,7 +252,7 @@ def test_second_sweep_is_refused_while_the_lock_is_held_and_a_dead_holders_lock_
         holder.kill()
         holder.wait()
     _rerun(study, out, results, recomputed=1)  # the holder is gone: its lock is stale
-    assert not (out / engine.LOCK).exists()
+    assert not (out / lock.LOCK).exists()
 
 
 def test_overflowing_cases_fail_alone_and_the_study_and_its_resume_complete(tmp_path):
@@ -266,7 +267,7 @@ def test_overflowing_cases_fail_alone_and_the_study_and_its_resume_complete(tmp_
     assert list(df["status"]) == ["failed", "failed", "failed", "ok"]
     assert all("overflow" in m.lower() or "out of range" in m for m in df["message"][:3])
     assert "vehicle.sprung_mass = 1e+308 kg" in df["message"][0]
-    engine.chunk_path(out, 0).unlink()
+    store.chunk_path(out, 0).unlink()
     assert engine.run(study, out) == 1
     pd.testing.assert_frame_equal(read_results(out), df)
 
@@ -282,7 +283,7 @@ def test_workers_below_one_and_bad_connect_timeouts_are_refused_in_one_line(tmp_
     assert "x>=1" in run_cli("sweep", path, "--workers", "0").stderr
     assert not (tmp_path / "o").exists()
     with pytest.raises(sr.ParameterError, match="workers = 0"):
-        engine.Dask(workers=0)
+        parallel.Dask(workers=0)
 
 
 def test_workers_on_a_finished_study_start_nothing(finished, monkeypatch, tmp_path):
@@ -290,7 +291,7 @@ def test_workers_on_a_finished_study_start_nothing(finished, monkeypatch, tmp_pa
     _, out, _ = finished
     started = []
     # a lambda, not started.append: set on the class it must bind as a method and receive self
-    monkeypatch.setattr(engine.Dask, "start", lambda self: started.append(self))  # noqa: PLW0108
+    monkeypatch.setattr(parallel.Dask, "start", lambda self: started.append(self))  # noqa: PLW0108
     shutil.copy(out.parent / "study.toml", tmp_path / "study.toml")
     proc = run_cli("sweep", tmp_path / "study.toml", "--out", out, "--workers", "4")
     assert proc.exit_code == 0 and "nothing to run: 3/3 chunks" in proc.stdout and not started
@@ -333,7 +334,7 @@ def test_dask_scheduler_that_cannot_be_used_gives_one_line_in_bounded_time(addre
     _one_line(proc, needle)
     assert proc.stderr.startswith("SchedulerError: ")
     assert elapsed < 1.5 + 3.0
-    assert not os.path.exists(tmp_path / "o" / engine.LOCK)
+    assert not os.path.exists(tmp_path / "o" / lock.LOCK)
 
 
 def test_a_running_scheduler_is_connected_to_and_gives_the_in_process_results(finished, tmp_path):
@@ -342,12 +343,24 @@ def test_a_running_scheduler_is_connected_to_and_gives_the_in_process_results(fi
 
     study, _, results = finished
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
-        executor = engine.executor(cluster.scheduler_address, connect_timeout=5)
+        executor = parallel.executor(cluster.scheduler_address, connect_timeout=5)
         try:
             assert engine.run(study, tmp_path / "o", executor) == 3
         finally:
             executor.close()
     pd.testing.assert_frame_equal(read_results(tmp_path / "o"), results)
+
+
+def test_both_executors_map_each_job_to_its_position_and_dask_starts_only_for_jobs():
+    pytest.importorskip("dask.distributed")
+    jobs = [-3.0, 1.0, -2.0, 0.5]
+    assert list(parallel.InProcess().map(abs, jobs)) == [(0, 3.0), (1, 1.0), (2, 2.0), (3, 0.5)]
+    pool = parallel.Dask(workers=2)
+    try:
+        assert list(pool.map(abs, [])) == [] and pool.client is None
+        assert sorted(pool.map(abs, jobs, retries=1)) == [(0, 3.0), (1, 1.0), (2, 2.0), (3, 0.5)]
+    finally:
+        pool.close()
 
 
 def test_manifest_of_an_older_smoothride_is_refused_in_one_line(copy):
@@ -361,7 +374,7 @@ def test_manifest_of_an_older_smoothride_is_refused_in_one_line(copy):
 def test_foreign_parquet_in_a_folder_without_manifest_is_refused(copy):
     study, out, results = copy
     (out / "manifest.json").unlink()
-    results.to_parquet(engine.chunk_path(out, 1))  # readable, but not a chunk this smoothride wrote
+    results.to_parquet(store.chunk_path(out, 1))  # readable, but not a chunk this smoothride wrote
     with pytest.raises(sr.ConfigError, match="did not write"):
         engine.run(study, out)
 

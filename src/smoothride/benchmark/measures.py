@@ -137,7 +137,7 @@ def proxies_of(columns: dict, car) -> np.ndarray:
     ----------
     columns : dict of str to ndarray
         Summary columns of the cases, at least :data:`PROXY_FIELDS` [m/s^2, N, m]
-        (:func:`smoothride.studies.columns.run_rows`).
+        (:func:`smoothride.batch.run_rows`).
     car : QuarterCar
         Any of the cars (they share the static tyre load).
 

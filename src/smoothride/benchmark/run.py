@@ -28,6 +28,7 @@ from smoothride.benchmark.tuning import (
 )
 from smoothride.benchmark.verdict import matched_table, verdict
 from smoothride.errors import ParameterError
+from smoothride.parallel import Executor, InProcess
 from smoothride.resources import cpu_model
 from smoothride.vehicles import QuarterCar
 
@@ -187,19 +188,8 @@ def document_car(table: dict) -> QuarterCar:
     return car
 
 
-def _map(executor, function: Callable, jobs: list) -> list:
-    """``[function(job) for job in jobs]``, on ``executor``: ``None`` or an
-    :class:`~smoothride.studies.engine.InProcess` runs them here in turn; a
-    :class:`~smoothride.studies.engine.Dask` (started here) as one task each."""
-    if executor is None or not hasattr(executor, "client"):
-        return [function(job) for job in jobs]
-    executor.start()
-    futures = [executor.client.submit(function, job, pure=False, retries=1) for job in jobs]
-    return [f.result() for f in futures]
-
-
-def run_benchmark(car: QuarterCar, settings: BenchmarkSettings, car_name: str = "", executor=None,
-                  progress: Callable[[str], None] | None = None) -> dict:
+def run_benchmark(car: QuarterCar, settings: BenchmarkSettings, car_name: str = "",
+                  executor: Executor | None = None, progress: Callable[[str], None] | None = None) -> dict:
     """Tune every concept for ``car`` on every road of ``settings`` and judge the thesis's claim.
 
     Parameters
@@ -210,8 +200,8 @@ def run_benchmark(car: QuarterCar, settings: BenchmarkSettings, car_name: str = 
         Roads and tuning effort.
     car_name : str
         Where the car comes from, for the report.
-    executor : InProcess, Dask or None
-        Where the per-concept tuning jobs run (:mod:`smoothride.studies.engine`); ``None`` here.
+    executor : Executor or None
+        Where the per-concept tuning jobs run (:mod:`smoothride.parallel`); ``None`` here.
     progress : callable or None
         Called with a line of text as each stage ends.
 
@@ -230,13 +220,11 @@ def run_benchmark(car: QuarterCar, settings: BenchmarkSettings, car_name: str = 
     say(f"reference damper on {len(settings.roads)} road cases in {time.perf_counter() - t0:.1f} s")
     jobs = [TuningJob(car, name, settings.roads, limits, settings.tuning, tire_loads) for name in CONCEPT_NAMES]
     t1 = time.perf_counter()
-    if executor is None:
-        tunings = []
-        for job in jobs:
-            tunings.append(tune_concept(job))
-            say(f"{job.concept} tuned in {sum(tunings[-1].seconds.values()):.1f} s")
-    else:
-        tunings = _map(executor, tune_concept, jobs)
+    done = {}
+    for i, tuning in (executor or InProcess()).map(tune_concept, jobs, retries=1):
+        done[i] = tuning
+        say(f"{tuning.concept} tuned in {sum(tuning.seconds.values()):.1f} s")
+    tunings = [done[i] for i in range(len(jobs))]
     t2 = time.perf_counter()
     doc = document(car, car_name, settings, reference, tunings)
     doc["timing"] = {"reference_s": t1 - t0, "tuning_s": t2 - t1, "total_s": time.perf_counter() - t0,

@@ -16,7 +16,7 @@ One tuning job per concept (:func:`tune_concept`, a plain function of a picklabl
 
 The sweep rather than NSGA-II: one sample serves the fronts of every road and speed at once, and
 the batch kernel runs a whole sample in one call (``bench/bench_benchmark.py --optimisers`` and
-docs/benchmark.md compare the two on the skyhook concept: :func:`nsga2_screen`).
+docs/benchmark.md compare the two on the skyhook concept).
 """
 
 from __future__ import annotations
@@ -335,7 +335,7 @@ def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
     """The batch kernel's proxies of ``cars`` on ``road_case``, averaged over its seeds.
 
     The cars are packed once and each seed's road written into their rows, which then run as
-    columns (:func:`smoothride.studies.columns.run_rows`), with no car or summary object per case
+    columns (:func:`smoothride.batch.run_rows`), with no car or summary object per case
     and road: the same metrics, to the bit, as :func:`smoothride.simulation.simulate_batch` of
     the cars.
 
@@ -351,9 +351,9 @@ def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
     ndarray
         Shape (n, 3): r.m.s. acceleration [m/s^2], peak tyre load ratio [-], peak travel [m].
     """
+    from smoothride.batch import PackedCases, run_rows
     from smoothride.simulation import valve_travel
     from smoothride.solvers.packing import cars_params, road_params
-    from smoothride.studies.columns import PackedCases, run_rows
 
     rows = cars_params(cars)
     travel = np.array([valve_travel(c) for c in cars], dtype=float)  # None -> NaN
@@ -480,125 +480,6 @@ def front_of(points: list[Point], comfort: str) -> tuple[int, ...]:
     f = np.array([[getattr(points[i].mean, comfort), points[i].mean.tire_load_ratio] for i in idx])
     keep = [idx[j] for j in np.flatnonzero(non_dominated(f))]
     return tuple(sorted(keep, key=lambda i: (points[i].mean.tire_load_ratio, getattr(points[i].mean, comfort))))
-
-
-def hypervolume_2d(objectives, reference) -> float:
-    """The area dominated by the rows of ``objectives`` (two, minimised) and bounded by ``reference``.
-
-    Parameters
-    ----------
-    objectives : array_like
-        Shape (n, 2) [units of the objectives].
-    reference : sequence of float
-        The bounding point, worse than any point counted [the same units].
-
-    Returns
-    -------
-    float
-        The area [product of the two units].
-    """
-    f = np.asarray(objectives, dtype=float).reshape(-1, 2)
-    f = f[np.all(np.isfinite(f), axis=1) & (f[:, 0] < reference[0]) & (f[:, 1] < reference[1])]
-    f = f[non_dominated(f)]
-    f = f[np.argsort(f[:, 0])]
-    area, ceiling = 0.0, reference[1]
-    for x, y in f:
-        if y < ceiling:
-            area += (reference[0] - x) * (ceiling - y)
-            ceiling = y
-    return float(area)
-
-
-def nsga2_screen(car: QuarterCar, concept, road_case: RoadCase, travel_limit: float, population: int = 32,
-                 generations: int = 8, seed: int = 0) -> tuple[np.ndarray, int, float]:
-    """NSGA-II (pymoo) on the batch kernel's proxies: minimise r.m.s. acceleration and peak tyre load
-    subject to peak travel <= ``travel_limit``, one batch call per generation.
-
-    Parameters
-    ----------
-    car : QuarterCar
-        The car.
-    concept : Concept
-        The concept tuned.
-    road_case : RoadCase
-        The one road it is tuned on.
-    travel_limit : float
-        Peak travel allowed [m].
-    population : int
-        Population size.
-    generations : int
-        Generations.
-    seed : int
-        pymoo's seed.
-
-    Returns
-    -------
-    objectives : ndarray
-        Shape (n, 2) of every feasible evaluation: r.m.s. acceleration [m/s^2], peak tyre load ratio [-].
-    evaluations : int
-        Cases simulated.
-    seconds : float
-        Wall time [s].
-    """
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.core.problem import Problem
-    from pymoo.optimize import minimize
-
-    seen: list[np.ndarray] = []
-
-    class _Tuning(Problem):
-        def __init__(self):
-            super().__init__(n_var=len(concept.parameters), n_obj=2, n_ieq_constr=1, xl=0.0, xu=1.0)
-
-        def _evaluate(self, x, out, *args, **kwargs):
-            _, cars = sweep_cars(car, concept, x)
-            if len(cars) != len(x):
-                raise ParameterError(f"{concept.name}: a point of NSGA-II made no valid damper")
-            proxy = screen(cars, road_case)
-            seen.append(proxy)
-            out["F"] = finite_or_inf(proxy[:, :2])
-            out["G"] = finite_or_inf(proxy[:, 2:3] - travel_limit)
-
-    t0 = time.perf_counter()
-    minimize(_Tuning(), NSGA2(pop_size=population), ("n_gen", generations), seed=seed, verbose=False)
-    seconds = time.perf_counter() - t0
-    every = np.concatenate(seen)
-    return every[every[:, 2] <= travel_limit, :2], int(every.shape[0]), seconds
-
-
-def sweep_screen(car: QuarterCar, concept, road_case: RoadCase, travel_limit: float, exponent: int,
-                 seed: int = 0) -> tuple[np.ndarray, int, float]:
-    """The Sobol sweep's counterpart of :func:`nsga2_screen`: 2**exponent points in one batch call.
-
-    Parameters
-    ----------
-    car : QuarterCar
-        The car.
-    concept : Concept
-        The concept tuned.
-    road_case : RoadCase
-        The road.
-    travel_limit : float
-        Peak travel allowed [m].
-    exponent : int
-        log2 of the points.
-    seed : int
-        Sobol scrambling seed.
-
-    Returns
-    -------
-    objectives : ndarray
-        Feasible points' r.m.s. acceleration [m/s^2] and peak tyre load ratio [-].
-    evaluations : int
-        Cases simulated.
-    seconds : float
-        Wall time [s].
-    """
-    t0 = time.perf_counter()
-    _, cars = sweep_cars(car, concept, sobol_points(len(concept.parameters), exponent, seed))
-    proxy = screen(cars, road_case)
-    seconds = time.perf_counter() - t0
-    return proxy[proxy[:, 2] <= travel_limit, :2], len(cars), seconds
 
 
 def with_lift(car: QuarterCar) -> QuarterCar:

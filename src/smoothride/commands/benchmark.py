@@ -35,7 +35,7 @@ def benchmark(car, quick, seeds, workers, scheduler, as_json, out_dir) -> None:
         quick_settings,
         run_benchmark,
     )
-    from smoothride.studies.engine import executor
+    from smoothride.parallel import executor
 
     vehicle, name = benchmark_car(car)
     settings = quick_settings(seeds or 2) if quick else full_settings(seeds or 5)

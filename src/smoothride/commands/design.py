@@ -44,7 +44,7 @@ def design(vehicle, reference, step, amplitude, travel, valve_mass, valve_spring
     design sheet (every parameter, its unit and the equation it came from) and a comparison
     with shocks #2 and #3 on the design step, the lab ramp and two sines.
     """
-    from smoothride.design.study import design_study
+    from smoothride.designer.job import design_study
     from smoothride.report.design import design_json, design_text, write_report
 
     study = design_study(

@@ -38,7 +38,8 @@ def sweep(target, out_dir, show_status, scheduler, workers, connect_timeout) -> 
     """
     import time
 
-    from smoothride.studies import engine
+    from smoothride import parallel
+    from smoothride.studies import engine, lock
     from smoothride.studies.spec import load_study
 
     if show_status:
@@ -48,8 +49,8 @@ def sweep(target, out_dir, show_status, scheduler, workers, connect_timeout) -> 
         return
     study = load_study(target)
     out = Path(out_dir) if out_dir else Path(Path(target).stem)
-    executor = engine.executor(scheduler, workers, connect_timeout)  # checks the options, starts nothing
-    with engine.locked(out):
+    executor = parallel.executor(scheduler, workers, connect_timeout)  # checks the options, starts nothing
+    with lock.locked(out):
         todo, chunks = engine.cases_to_run(study, out)
         if not chunks:
             click.echo(f"nothing to run: {engine.status_line(engine.status(out))}")

@@ -5,7 +5,7 @@ rad/s).  :mod:`smoothride.design.procedure` chains them into a complete design. 
 sizing squares omega_n as a product (:func:`_squared`), rounded alike for a Python float and a
 numpy array, where ``x**2`` (the C library's pow for a float, numpy's square for an array)
 differs in the last bit for about one value in a thousand: a study's cases sized column by
-column (:mod:`smoothride.studies.columns`) equal those sized one by one to the bit.
+column (:mod:`smoothride.batch`) equal those sized one by one to the bit.
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ def valve_sizing(natural_frequency, *, design_acceleration, mass, damping_ratio)
     """K, C and the travel r_max = A2/omega_n^2 of the weight-balanced valve (eqs. 2.8, 2.15-2.17).
 
     The sizing :func:`sized_valve` gives a valve without a ``travel`` of its own, unchecked and
-    vectorised: the whole columns of a study (:mod:`smoothride.studies.columns`) are sized by
+    vectorised: the whole columns of a study (:mod:`smoothride.batch`) are sized by
     it, to the bit as :func:`sized_valve` sizes one case.
 
     Parameters
@@ -53,7 +53,7 @@ def travel_sizing(natural_frequency, *, design_acceleration, mass, damping_ratio
 
     The sizing :func:`sized_valve` gives a valve with a ``travel``, unchecked and vectorised:
     the design optimiser sizes its candidates' columns by it
-    (:mod:`smoothride.design.optimize`), to the bit as :func:`sized_valve` sizes one.
+    (:mod:`smoothride.designer.optimize`), to the bit as :func:`sized_valve` sizes one.
 
     Parameters
     ----------

@@ -71,7 +71,7 @@ def warm_up(bench: Workbench) -> None:
 
     import smoothride.benchmark.run
     import smoothride.comfort.ride
-    import smoothride.design.optimize
+    import smoothride.designer.optimize
     import smoothride.report.text  # noqa: F401
     from smoothride.explore.design_state import DesignChoice
     from smoothride.explore.response_state import ride

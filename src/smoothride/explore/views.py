@@ -470,7 +470,7 @@ class Explorer:
             self.refresh_response()
 
     async def _on_optimise(self, event) -> None:
-        from smoothride.design.optimize import optimize_design
+        from smoothride.designer.optimize import optimize_design
 
         choice = self._choice()
         if choice is None:

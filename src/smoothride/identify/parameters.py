@@ -1,9 +1,9 @@
 """The parameters an identification fits: their names, units, default bounds, and how they are set on a car.
 
-Names are those of study files (:data:`smoothride.studies.spec.PARAMETERS`) and a few that study
-files do not vary yet but a measurement can tell (:data:`smoothride.studies.spec.EXTRA_PARAMETERS`:
+Names are those of study files (:data:`smoothride.parameters.PARAMETERS`) and a few that study
+files do not vary yet but a measurement can tell (:data:`smoothride.parameters.EXTRA_PARAMETERS`:
 the valve's travel and preload, and the orifice damper's rebound factor, Coulomb friction and
-blow-off valve), all set on a car by :func:`smoothride.studies.columns.apply`, the valve's travel
+blow-off valve), all set on a car by :func:`smoothride.parameters.apply`, the valve's travel
 held as it is.
 """
 
@@ -14,14 +14,13 @@ from dataclasses import dataclass
 
 from smoothride.dampers import InertialValveDamper, OrificeDamper
 from smoothride.errors import ParameterError
-from smoothride.studies.columns import apply
-from smoothride.studies.spec import COLUMN_PARAMETERS
+from smoothride.parameters import COLUMN_PARAMETERS, apply
 from smoothride.units import STANDARD_GRAVITY, angular_frequency, quantity
 
 #: every parameter ``--fit`` may name (a study's, and
-#: :data:`smoothride.studies.spec.EXTRA_PARAMETERS`): path -> SI unit
+#: :data:`smoothride.parameters.EXTRA_PARAMETERS`): path -> SI unit
 FITTABLE = COLUMN_PARAMETERS
-#: a car's parameters set through :func:`smoothride.studies.columns.apply`, the valve's travel kept
+#: a car's parameters set through :func:`smoothride.parameters.apply`, the valve's travel kept
 _STUDY_BASE = {"base": {"valve_travel": "fixed"}}
 
 
@@ -315,9 +314,9 @@ def make_parameters(car, names, bounds=None, scale: float | None = None) -> tupl
 def with_parameters(car, names, values):
     """``car`` with the parameters ``names`` set to ``values`` (SI).
 
-    :func:`smoothride.studies.columns.apply` with the valve's travel held (``valve_travel =
+    :func:`smoothride.parameters.apply` with the valve's travel held (``valve_travel =
     "fixed"``: K and C follow from M, omega_n and zeta; Av_max from the area ratio), which also
-    sets the fields of :data:`smoothride.studies.spec.EXTRA_PARAMETERS` (the valve's travel and
+    sets the fields of :data:`smoothride.parameters.EXTRA_PARAMETERS` (the valve's travel and
     preload, the orifice's rebound factor, Coulomb friction and blow-off, made with slope ratio
     0.1 where the damper has none).
 

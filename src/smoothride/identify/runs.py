@@ -1,18 +1,18 @@
 """A table of runs as an identification problem: summary values (overshoot, peak acceleration,
 peak jerk, ...) of many runs, every candidate's runs integrated together on the batch kernel as
-columns (:func:`smoothride.studies.columns.run_columns_together`: every fittable parameter is a
+columns (:func:`smoothride.batch.run_columns_together`: every fittable parameter is a
 column, the candidates need no car each, and one batch holds all the runs)."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from smoothride.batch import run_columns_together
 from smoothride.errors import ParameterError
 from smoothride.identify._model import Steps
 from smoothride.identify.fitting import Channel, Problem
 from smoothride.identify.parameters import base_value, make_parameters
 from smoothride.response import Summary
-from smoothride.studies.columns import run_columns_together
 
 #: the Jacobian's step (normalised coordinate) [-]: peaks are sampled at the time steps and jitter
 #: with them as a parameter moves, so the Jacobian is a secant across 1 % of the box

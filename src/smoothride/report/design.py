@@ -6,10 +6,10 @@ import json
 import math
 from pathlib import Path
 
-from smoothride.design.comparison import CaseResult
 from smoothride.design.procedure import ValveDesign
-from smoothride.design.study import DesignStudy
 from smoothride.design.toml_io import write_cars_toml
+from smoothride.designer.comparison import CaseResult
+from smoothride.designer.job import DesignStudy
 from smoothride.figures import plot_responses, png, pyplot
 from smoothride.report.html import Figure, write_page
 from smoothride.report.text import strict, text_table
@@ -44,7 +44,7 @@ def comparison_rows(results: list[CaseResult], units: str) -> list[list[str]]:
     Parameters
     ----------
     results : list of CaseResult
-        From :func:`smoothride.design.comparison.compare`.
+        From :func:`smoothride.designer.comparison.compare`.
     units : str
         ``"si"`` or ``"ips"``.
 
@@ -85,7 +85,7 @@ def check_lines(check, units: str) -> list[str]:
     Parameters
     ----------
     check : ValveCheck
-        From :func:`smoothride.design.comparison.check_valve`.
+        From :func:`smoothride.designer.comparison.check_valve`.
     units : str
         ``"si"`` or ``"ips"``.
 

@@ -1,4 +1,4 @@
-"""A study's base car and road, and one chunk of its cases run (:mod:`smoothride.studies.columns`)."""
+"""A study's base car and road, and one chunk of its cases run (:mod:`smoothride.batch`)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,10 @@ from functools import lru_cache
 
 import numpy as np
 
+from smoothride.batch import _case, _reason, run_columns
 from smoothride.errors import ConfigError
+from smoothride.parameters import apply, sizing_options
 from smoothride.roads.registry import input_road
-from smoothride.studies.columns import _case, _reason, apply, run_columns, sizing_options
 from smoothride.vehicles import QuarterCar
 
 __all__ = ["apply", "base_car", "check", "columns", "compute_chunk", "job", "road"]
@@ -83,7 +84,7 @@ def _comfort(car, the_road, study, metric_values, i) -> None:
 def _optimise(study, car0, the_road, rows, status, options) -> dict:
     """Per case, the value of the optimised parameter that minimises the objective: a grid over
     the range, then a grid of as many points across the best point's bracket (every point of
-    the chunk in one :func:`~smoothride.studies.columns.run_columns` table)."""
+    the chunk in one :func:`~smoothride.batch.run_columns` table)."""
     opt = study.optimisation
     best_x = np.full(len(rows), np.nan)
     best_f = np.full(len(rows), np.nan)
@@ -121,8 +122,8 @@ def columns(study) -> dict[str, str]:
         Column name -> unit (``""``: a count, a label or a ratio without unit).
     """
     from smoothride.comfort.ride import RideMetrics
+    from smoothride.parameters import PARAMETERS
     from smoothride.response import Summary
-    from smoothride.studies.spec import PARAMETERS
 
     def unit(metric: str) -> str:
         if metric.startswith("comfort."):

@@ -62,6 +62,7 @@ import numpy as np
 from pydantic import ConfigDict, Field, StrictInt, StrictStr, create_model, model_validator
 
 from smoothride.errors import ConfigError, ParameterError
+from smoothride.parameters import PARAMETERS
 from smoothride.response import Summary
 from smoothride.schemas import Quantity, Table, refuse, tagged, to_si, validate
 from smoothride.studies.sampling import CaseTable
@@ -69,36 +70,6 @@ from smoothride.studies.sampling import CaseTable
 #: the most points scipy's Sobol sequence makes (its 30-bit direction numbers)
 SOBOL_MAX_POINTS = 2**30
 
-#: parameters a study may vary: path -> SI unit
-PARAMETERS = {
-    "vehicle.sprung_mass": "kg",
-    "vehicle.unsprung_mass": "kg",
-    "vehicle.suspension_rate": "N/m",
-    "vehicle.tire_rate": "N/m",
-    "damper.piston_area": "m^2",
-    "damper.orifice_area": "m^2",
-    "damper.viscous_coefficient": "N*s/m",
-    "damper.bernoulli_coefficient": "N*s^2/m^2",
-    "damper.compression_factor": "dimensionless",
-    "valve.natural_frequency": "rad/s",
-    "valve.damping_ratio": "dimensionless",
-    "valve.area_ratio": "dimensionless",
-    "valve.mass": "kg",
-}
-#: record fields a columnar table (:func:`smoothride.studies.columns.run_columns`) may set beyond
-#: a study's parameters, which identification fits (a measurement can tell them): the valve's
-#: travel and preload, the orifice's rebound factor, Coulomb friction and blow-off valve: path ->
-#: SI unit
-EXTRA_PARAMETERS = {
-    "valve.max_opening": "m",
-    "valve.preload_force": "N",
-    "damper.rebound_factor": "dimensionless",
-    "damper.coulomb_friction": "N",
-    "blowoff.pressure": "Pa",
-    "blowoff.slope_ratio": "dimensionless",
-}
-#: every name a columnar table may hold: path -> SI unit
-COLUMN_PARAMETERS = {**PARAMETERS, **EXTRA_PARAMETERS}
 SUMMARY_FIELDS = tuple(Summary.UNITS)
 #: comfort metrics a study may keep (need a full time history per case: slower)
 COMFORT_FIELDS = ("weighted_rms", "vibration_dose_value", "maximum_transient_vibration_value", "crest_factor",

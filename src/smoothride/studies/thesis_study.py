@@ -46,8 +46,9 @@ import numpy as np
 
 from smoothride.design.equations import valve_natural_frequency
 from smoothride.errors import ConfigError
+from smoothride.parameters import PARAMETERS
 from smoothride.studies.cases import base_car, road
-from smoothride.studies.spec import PARAMETERS, parse_study
+from smoothride.studies.spec import parse_study
 from smoothride.units import INCH, POUND_FORCE, quantity
 from smoothride.vehicles import QuarterCar
 
@@ -271,7 +272,8 @@ def peak_jerk(study: ThesisStudy, rows: np.ndarray, frequencies: np.ndarray, set
     ndarray
         Peak jerk of each row [m/s^3].
     """
-    from smoothride.studies.columns import run_columns, sizing_options
+    from smoothride.batch import run_columns
+    from smoothride.parameters import sizing_options
 
     setup = setup or _setup(study)
     rows = np.atleast_2d(np.asarray(rows, dtype=float))

@@ -18,12 +18,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from smoothride.batch import run_fields
 from smoothride.design import equations as eq
 from smoothride.design.procedure import ValveDesign
 from smoothride.design.sizing import sized_valve, travel_sizing
 from smoothride.roads import Sine, Step
 from smoothride.simulation import simulate_batch
-from smoothride.studies.columns import run_fields
 from smoothride.validation import positive
 from smoothride.vehicles import QuarterCar
 
@@ -97,7 +97,7 @@ def _candidate(base: ValveDesign, x: np.ndarray, travel: float | None) -> ValveD
 
 def _candidate_fields(base: ValveDesign, xs: np.ndarray, travel: float | None) -> dict:
     """The fields of the candidates ``xs`` that differ from ``base.designed_car``'s, as columns for
-    :func:`~smoothride.studies.columns.run_fields`: each candidate's damper is :func:`_candidate`'s,
+    :func:`~smoothride.batch.run_fields`: each candidate's damper is :func:`_candidate`'s,
     to the bit (sized by :func:`~smoothride.design.sizing.travel_sizing`, as :func:`sized_valve`
     sizes it)."""
     wn, ac, ratio, r_max = _candidate_values(base, xs, travel)

@@ -5,10 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from smoothride.cars import design_inputs
-from smoothride.design.comparison import CaseResult, ValveCheck, check_valve, compare
 from smoothride.design.laws import law_options
-from smoothride.design.optimize import OVERSHOOT_TOLERANCE, OptimizedDesign, optimize_design
 from smoothride.design.procedure import ValveDesign, design_valve
+from smoothride.designer.comparison import CaseResult, ValveCheck, check_valve, compare
+from smoothride.designer.optimize import OVERSHOOT_TOLERANCE, OptimizedDesign, optimize_design
 from smoothride.vehicles import QuarterCar
 
 
@@ -43,13 +43,13 @@ class DesignStudy:
 
 def comparison_warnings(results: list[CaseResult], designed: str, reference: str) -> list[str]:
     """Where the design ``designed`` does worse than ``reference`` in ``results``: its overshoot on
-    the design step outside the reference's band (+/- :data:`~smoothride.design.optimize.OVERSHOOT_TOLERANCE`
+    the design step outside the reference's band (+/- :data:`~smoothride.designer.optimize.OVERSHOOT_TOLERANCE`
     percentage points), and every input on which it transmits more peak jerk.
 
     Parameters
     ----------
     results : list of CaseResult
-        The comparison (:func:`smoothride.design.comparison.compare`).
+        The comparison (:func:`smoothride.designer.comparison.compare`).
     designed, reference : str
         The names of the designed car and of the reference car in ``results``.
 

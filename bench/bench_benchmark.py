@@ -148,10 +148,11 @@ def optimisers() -> None:
     from smoothride.benchmark import benchmark_car
     from smoothride.benchmark.roads import KM_H, RoadCase
     from smoothride.benchmark.tuning import concept_of, evaluate
+    from smoothride.roads.iso8608 import ISO8608Road
 
     assert hypervolume_2d([[1, 2], [2, 1]], (3, 3)) == 3.0  # two 2x1 boxes overlapping in 1x1
     car, _ = benchmark_car("thesis")
-    road = RoadCase("iso8608:C", "iso8608:C", 80 * KM_H, 4.0, (0, 1))
+    road = RoadCase("iso8608:C", ISO8608Road("C"), 80 * KM_H, 4.0, (0, 1))
     limit = evaluate(car, road)[0].peak_travel
     ref = screen([car], road)[0]
     concept = concept_of(car, "skyhook")

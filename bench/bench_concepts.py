@@ -56,7 +56,7 @@ def damper_types():
         SeriesInerterDamper,
         SkyhookDamper,
     )
-    from smoothride.presets import thesis_car
+    from smoothride.thesis.presets import thesis_car
 
     base = thesis_car(1)
     c = 2.0 * 0.3 * math.sqrt(base.suspension_rate * base.sprung_mass)
@@ -99,7 +99,7 @@ def timed(run) -> float:
 def valve_only(n: int, rounds: int, duration: float) -> None:
     """Print the best simulations/s of the valve damper's batch (the subprocess of ``--trees``)."""
     import smoothride as sr
-    from smoothride.presets import thesis_car
+    from smoothride.thesis.presets import thesis_car
 
     run, _ = prepared(perturbed(thesis_car(1), n), sr.Step(INCH), duration)
     run()  # compile or load the cache

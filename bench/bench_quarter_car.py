@@ -28,10 +28,10 @@ from flops import cpu_mhz, instruction_set, measured_peak_gflops, peak_gflops, s
 import smoothride as sr
 from smoothride.kernel.batch import LANES, integrate_batch
 from smoothride.kernel.layout import N_STATES
-from smoothride.presets import thesis_car
 from smoothride.resources import cpu_model
 from smoothride.solvers.packing import pack_many
 from smoothride.solvers.steps import step_counts
+from smoothride.thesis.presets import thesis_car
 
 INCH = 0.0254
 

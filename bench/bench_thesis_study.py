@@ -23,7 +23,7 @@ import time
 import numpy as np
 
 import smoothride as sr
-from smoothride.studies import thesis_study as ts
+from smoothride.thesis import study as ts
 
 
 def main() -> None:

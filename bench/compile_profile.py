@@ -52,7 +52,7 @@ event.register("numba:compile", _Compile())
 event.register("numba:llvm_lock", _Llvm())
 import smoothride as sr
 from smoothride.dampers import SkyhookDamper
-from smoothride.presets import thesis_car
+from smoothride.thesis.presets import thesis_car
 
 car, road, job = thesis_car(1), sr.Step(0.0254), sys.argv[1]
 start = time.perf_counter()

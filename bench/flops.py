@@ -69,8 +69,8 @@ def _count_in_this_process() -> dict:
     import smoothride as sr
     from smoothride.kernel import events, metrics, rk4
     from smoothride.kernel.layout import N_METRICS, N_OUTPUTS
-    from smoothride.presets import thesis_car
     from smoothride.solvers import fixed_step
+    from smoothride.thesis.presets import thesis_car
 
     for name in ("tanh", "sin", "cos", "sqrt", "copysign"):
         real = getattr(math, name)

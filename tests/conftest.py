@@ -13,7 +13,7 @@ import pytest
 from click.testing import CliRunner
 
 from smoothride import OrificeDamper, QuarterCar
-from smoothride.presets import thesis_car
+from smoothride.thesis.presets import thesis_car
 
 INCH = 0.0254
 

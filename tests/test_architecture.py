@@ -76,8 +76,9 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 #: above.  A module's floor is that of the longest name listed that it is, or lies under.
 FLOORS = (
     # the compiled kernels on SI floats, and what everything shares: errors, units, figures
+    # (and the thesis package's __init__, which imports nothing: its modules stand on their own floors)
     ("ground", ("smoothride.kernel", "smoothride.errors", "smoothride.units", "smoothride.resources",
-                "smoothride.signals", "smoothride.figures")),
+                "smoothride.signals", "smoothride.figures", "smoothride.thesis")),
     # what a car is made of, each record checking its own values
     ("models and dampers", ("smoothride.dampers", "smoothride.vehicles", "smoothride.roads",
                             "smoothride.validation", "smoothride.plausibility", "smoothride.schemas")),
@@ -86,14 +87,15 @@ FLOORS = (
     # the thesis's design equations, sizing, closed form, procedure and laws (pure functions)
     ("design equations", ("smoothride.design",)),
     # where cars come from: presets, the thesis's data, TOML
-    ("cars", ("smoothride.presets", "smoothride.thesis_data", "smoothride.config", "smoothride.cars")),
+    ("cars", ("smoothride.thesis.presets", "smoothride.thesis.data", "smoothride.config", "smoothride.cars")),
     # one run, many runs
     ("simulate and batch", ("smoothride.simulation", "smoothride.outputs", "smoothride.batch",
                             "smoothride.parameters", "smoothride.parallel")),
     # what a run is judged by
-    ("metrics and frequency", ("smoothride.comfort", "smoothride.frequency", "smoothride.lab")),
+    ("metrics and frequency", ("smoothride.comfort", "smoothride.frequency", "smoothride.thesis.lab")),
     # the jobs built on runs: the design workflow, studies, the benchmark, identification
-    ("workflows", ("smoothride.designer", "smoothride.studies", "smoothride.benchmark", "smoothride.identify")),
+    ("workflows", ("smoothride.designer", "smoothride.studies", "smoothride.benchmark", "smoothride.identify",
+                   "smoothride.thesis.lab_rig", "smoothride.thesis.study", "smoothride.thesis.analysis")),
     ("reports", ("smoothride.report", "smoothride.reproduce")),
     ("front doors", ("smoothride.explore", "smoothride.commands", "smoothride.cli", "smoothride.schemas.__main__",
                      "smoothride")),

@@ -27,6 +27,8 @@ from smoothride.benchmark.tuning import (
     nondominated_layers,
 )
 from smoothride.dampers import LinearDamper
+from smoothride.roads.events import BumpRoad
+from smoothride.roads.iso8608 import ISO8608Road
 from smoothride.simulation import simulate
 from tests.conftest import run_cli
 
@@ -34,8 +36,8 @@ from tests.conftest import run_cli
 def tiny_settings(seeds: int = 2) -> BenchmarkSettings:
     """Every concept on a 1.5 s ISO 8608 C road at 80 km/h (``seeds`` seeds) and a 1 s square edge,
     four sweep points each, three candidates per road."""
-    roads = (RoadCase("iso8608:C", "iso8608:C", 80 * KM_H, 1.5, tuple(range(seeds))),
-             RoadCase("edge", "bump:1:30", 20 * 0.44704, 1.0, comfort="vibration_dose_value"))
+    roads = (RoadCase("iso8608:C", ISO8608Road("C"), 80 * KM_H, 1.5, tuple(range(seeds))),
+             RoadCase("edge", BumpRoad(0.0254, 30.0), 20 * 0.44704, 1.0, comfort="vibration_dose_value"))
     return BenchmarkSettings(roads, TuningSettings(base_exponent=2, max_exponent=2, candidates=3), "tiny")
 
 
@@ -63,13 +65,13 @@ def test_the_screen_runs_the_sweeps_cars_as_columns_as_simulate_batch_runs_them(
     from smoothride.benchmark.tuning import screen, sobol_points, sweep_cars
     from smoothride.simulation import simulate_batch
 
-    road_case = RoadCase("iso8608:C", "iso8608:C", 80 * KM_H, 0.4, (0, 1))
+    road_case = RoadCase("iso8608:C", ISO8608Road("C"), 80 * KM_H, 0.4, (0, 1))
     for name in ("skyhook", "inertial_valve", "inerter_series"):
         concept = concept_of(car, name)
         _, cars = sweep_cars(car, concept, sobol_points(len(concept.parameters), 3, 0))
         expected = np.zeros((len(cars), 3))
         for seed in road_case.seeds:
-            summaries = simulate_batch(cars, road_case.road(seed), road_case.duration)
+            summaries = simulate_batch(cars, road_case.profile(seed), road_case.duration)
             expected += proxies_of({f: [getattr(s, f) for s in summaries] for f in PROXY_FIELDS}, car)
         np.testing.assert_array_equal(screen(cars, road_case), expected / 2)
 
@@ -150,7 +152,7 @@ def test_a_tuned_point_simulated_alone_gives_the_fronts_numbers(doc, car):
         point = front["points"][0]
         concept = concept_of(car, front["concept"])
         alone = car.with_damper(concept.build(point["parameters"]))
-        mean, _ = mean_and_spread([run_measures(simulate(alone, road.road(s), road.duration), alone)
+        mean, _ = mean_and_spread([run_measures(simulate(alone, road.profile(s), road.duration), alone)
                                    for s in road.seeds])
         for name in MEASURES:
             assert getattr(mean, name) == pytest.approx(point[name], rel=1e-12, abs=1e-15), (front["concept"], name)

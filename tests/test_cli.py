@@ -111,6 +111,49 @@ def test_bad_options_give_one_line(args, needle):
     assert len(lines) == 1 and needle in lines[0] and "Traceback" not in proc.stderr
 
 
+def test_library_errors_name_the_parameter_and_the_cli_its_flag(tmp_path):
+    """A library error names the Python parameter (``shocks``, ``bounds``, ``fit_names``, ``only``); the
+    command line prints the same message with the command's flag in its place."""
+    from smoothride.cars import parse_shocks
+    from smoothride.errors import ParameterError
+    from smoothride.identify.parameters import parse_bounds, parse_fit
+    from smoothride.reproduce.report import select
+
+    record = tmp_path / "record.csv"
+    record.write_text("velocity [m/s],force [N]\n0,0\n1,1\n")
+    cases = [
+        (lambda: parse_shocks("4"), "shocks = '4': each shock must be 1, 2 or 3",
+         ["simulate", "--shock", "4"], "--shock = '4': each shock must be 1, 2 or 3"),
+        (lambda: parse_bounds(["valve.area_ratio=4:1"]),
+         "bounds 'valve.area_ratio=4:1': the lower bound must be below the upper",
+         ["identify", record, "--fit", "valve.area_ratio", "--bounds", "valve.area_ratio=4:1"],
+         "--bounds 'valve.area_ratio=4:1': the lower bound must be below the upper"),
+        (lambda: parse_fit(""), "fit_names names no parameter; give e.g. fit_names='valve.natural_frequency'",
+         ["identify", record, "--fit", ""], "--fit names no parameter; give e.g. --fit='valve.natural_frequency'"),
+        (lambda: select("fig99"), "only: unknown section 'fig99'; choose from ",
+         ["reproduce", "--only", "fig99"], "--only: unknown section 'fig99'; choose from "),
+    ]
+    for call, message, args, line in cases:
+        with pytest.raises(ParameterError) as info:
+            call()
+        assert str(info.value).startswith(message)
+        proc = run_cli(*args, cwd=tmp_path)
+        assert proc.exit_code == 2 and proc.stderr.startswith(f"ParameterError: {line}")
+        assert proc.stderr.count("\n") == 1 and proc.stderr[len("ParameterError: " + line):] == \
+            str(info.value)[len(message):] + "\n"
+
+
+def test_a_parameter_is_shown_under_its_flag_only_where_it_stands_as_a_word():
+    """Not inside a path or a quoted value; only the parameters the error lists, only those the names give."""
+    from smoothride.errors import ConfigError
+
+    exc = ConfigError("/tmp/out/x holds 'out' results; use another out folder (out), out=1: out",
+                      parameter=("out", "memory_limit"))
+    assert exc.named({"out": "--out"}) == ("/tmp/out/x holds 'out' results; use another --out folder (--out), "
+                                           "--out=1: --out")
+    assert exc.named({}) == str(exc) and ConfigError("out folder").named({"out": "--out"}) == "out folder"
+
+
 def _installed(*args, cwd=None):
     """Start the installed `smoothride` command (this interpreter's, else the PATH's, else -m)."""
     exe = shutil.which("smoothride", path=os.path.dirname(sys.executable)) or shutil.which("smoothride")

@@ -32,7 +32,7 @@ from smoothride.design.closed_form import (
     valve_too_fast,
 )
 from smoothride.errors import ParameterError
-from smoothride.presets import thesis_car
+from smoothride.thesis.presets import thesis_car
 from tests.conftest import INCH
 
 #: first-peak jerk error of the closed form at 60 rad/s, relative (measured 0.37 %)

@@ -8,9 +8,11 @@ import math
 import numpy as np
 import pytest
 
+from smoothride.commands._roads import parse_road
 from smoothride.errors import ParameterError
-from smoothride.roads.events import bump_road, washboard_road
-from smoothride.roads.registry import road_from_spec
+from smoothride.roads.events import BumpRoad, WashboardRoad, bump_road, washboard_road
+from smoothride.roads.inputs import ProfileRoad
+from smoothride.roads.iso8608 import ISO8608Road
 from tests.conftest import run_cli
 
 INCH = 0.0254
@@ -35,9 +37,23 @@ def test_washboard_at_30_mph_forces_at_18_rad_s():
 
 def test_road_spec_errors():
     with pytest.raises(ParameterError, match="iso8608"):
-        road_from_spec("iso8608", 20.0, 1.0)
+        parse_road("iso8608")
     with pytest.raises(ParameterError, match="use"):
-        road_from_spec("cobbles", 20.0, 1.0)
+        parse_road("cobbles")
+    with pytest.raises(ParameterError, match="road_class = 'Z'"):
+        parse_road("iso8608:Z")
+
+
+def test_road_specs_read_into_road_objects_that_write_them_back():
+    """``--road`` text -> the road object; its ``spec`` is the text with the defaults written out."""
+    cases = {"iso8608:C": ISO8608Road("C"), "bump": BumpRoad(INCH, 0.3), "bump:1:30": BumpRoad(INCH, 30.0),
+             "pothole:2": BumpRoad(-2 * INCH, 0.3), "washboard": WashboardRoad(INCH),
+             "profile:road.csv": ProfileRoad("road.csv")}
+    for text, road in cases.items():
+        assert parse_road(text) == road
+    assert [parse_road(text).spec for text in cases] == ["iso8608:C", "bump:1:0.3", "bump:1:30", "pothole:2:0.3",
+                                                         "washboard:1", "profile:road.csv"]
+    assert np.array_equal(parse_road("bump").profile(20 * MPH, 1.0).heights, bump_road(INCH, 0.3, 20 * MPH).heights)
 
 
 def test_compare_json(tmp_path):
@@ -56,7 +72,7 @@ def test_compare_json(tmp_path):
 def test_profile_csv_against_distance_at_speed(tmp_path):
     path = tmp_path / "road.csv"
     path.write_text("distance [m],height [mm]\n0,0\n10,0\n10.5,25.4\n100,25.4\n")
-    road = road_from_spec(f"profile:{path}", 20.0, 3.0)
+    road = parse_road(f"profile:{path}").profile(20.0, 3.0)
     assert road.times[2] == pytest.approx(10.5 / 20.0) and road.heights[-1] == pytest.approx(INCH)
 
 

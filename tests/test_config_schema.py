@@ -181,7 +181,7 @@ def test_car_schema_accepts_the_readme_example_and_refuses_a_misspelt_key():
 
 def test_study_schema_accepts_the_shipped_study_and_the_module_example():
     validator = _schema_validator("study.schema.json")
-    shipped = tomllib.loads(files("smoothride.studies").joinpath("data/thesis_design_study.toml").read_text())
+    shipped = tomllib.loads(files("smoothride.thesis").joinpath("thesis_design_study.toml").read_text())
     example = tomllib.loads(re.sub(r"^    ", "", spec.__doc__.split("::\n", 1)[1].split('\n``[study]', 1)[0],
                                    flags=re.MULTILINE))
     for raw in (shipped, example):

@@ -27,11 +27,11 @@ from smoothride.dampers import (
     SkyhookDamper,
 )
 from smoothride.kernel import layout as L
-from smoothride.presets import thesis_car
 from smoothride.roads.iso8608 import iso8608_road
 from smoothride.solvers import adaptive as adaptive_solver
 from smoothride.solvers import fixed_step
 from smoothride.solvers.packing import car_params
+from smoothride.thesis.presets import thesis_car
 from smoothride.units import INCH
 
 BASE = thesis_car(1)

@@ -14,8 +14,8 @@ from smoothride.design import equations as eq
 from smoothride.design.procedure import closed_valve_energy_ratio, design_valve
 from smoothride.designer.optimize import OVERSHOOT_TOLERANCE, optimize_design
 from smoothride.frequency import sine_steady_state
-from smoothride.presets import thesis_car, thesis_shock
 from smoothride.solvers.packing import damper_force
+from smoothride.thesis.presets import thesis_car, thesis_shock
 from tests.conftest import INCH, run_cli
 
 LBF = 4.4482216152605

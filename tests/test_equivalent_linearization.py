@@ -37,7 +37,7 @@ from smoothride.frequency.transmissibility import (
     random_road_estimate,
     stepped_sine,
 )
-from smoothride.presets import thesis_car, thesis_shock
+from smoothride.thesis.presets import thesis_car, thesis_shock
 
 C = 1266.6
 F_CHECK = np.array([1.5, 3.0, 6.0, 12.0, 25.0])

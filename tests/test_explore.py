@@ -48,9 +48,11 @@ def _tiny_settings():
     from smoothride.benchmark import BenchmarkSettings
     from smoothride.benchmark.roads import KM_H, RoadCase
     from smoothride.benchmark.tuning import TuningSettings
+    from smoothride.roads.events import BumpRoad
+    from smoothride.roads.iso8608 import ISO8608Road
 
-    roads = (RoadCase("iso8608:C", "iso8608:C", 80 * KM_H, 1.5, (0, 1)),
-             RoadCase("edge", "bump:1:30", 20 * 0.44704, 1.0, comfort="vibration_dose_value"))
+    roads = (RoadCase("iso8608:C", ISO8608Road("C"), 80 * KM_H, 1.5, (0, 1)),
+             RoadCase("edge", BumpRoad(0.0254, 30.0), 20 * 0.44704, 1.0, comfort="vibration_dose_value"))
     return BenchmarkSettings(roads, TuningSettings(base_exponent=2, max_exponent=2, candidates=3), "tiny")
 
 

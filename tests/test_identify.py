@@ -19,8 +19,8 @@ from smoothride.identify.history import simulate_record
 from smoothride.identify.parameters import parse_bounds, parse_fit, with_parameters
 from smoothride.identify.records import ResponseRecord
 from smoothride.identify.runs import runs_problem
-from smoothride.presets import thesis_car
 from smoothride.simulation import simulate_batch
+from smoothride.thesis.presets import thesis_car
 from tests.conftest import run_cli
 
 INCH = 0.0254

@@ -21,7 +21,7 @@ _BATCH = """
 import json, math, sys
 import smoothride as sr
 from numba.core.registry import cpu_target
-from smoothride.presets import thesis_car
+from smoothride.thesis.presets import thesis_car
 from dataclasses import replace
 cars = [replace(thesis_car(1), sprung_mass=thesis_car(1).sprung_mass * f) for f in (0.9, 1.0, 1.1)] + [thesis_car(3)]
 out = [{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in s.as_dict().items()}
@@ -110,8 +110,8 @@ def test_a_stale_entry_is_obsolete_to_numba(tmp_path):
 
 def test_packed_rows_equal_single_packing():
     import smoothride as sr
-    from smoothride.presets import thesis_car
     from smoothride.solvers.packing import pack, pack_many
+    from smoothride.thesis.presets import thesis_car
 
     cars = [thesis_car(i) for i in (1, 2, 3)]
     road = sr.Ramp(0.0254, 0.39)
@@ -126,8 +126,8 @@ def test_packing_cars_made_on_the_fly_keeps_each_its_own_orifice():
     freed as they go, and a new orifice may take a freed one's address."""
     from dataclasses import replace
 
-    from smoothride.presets import thesis_car
     from smoothride.solvers.packing import car_params, cars_params
+    from smoothride.thesis.presets import thesis_car
 
     base = thesis_car(1)
 
@@ -167,7 +167,7 @@ _PRUNED = """
 import json, sys
 import numpy as np
 from numba.core import event
-from smoothride.presets import thesis_car
+from smoothride.thesis.presets import thesis_car
 from smoothride.solvers.packing import pack
 import smoothride as sr
 

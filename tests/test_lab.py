@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import smoothride as sr
-from smoothride import lab
 from smoothride.dampers import InertialValveDamper
-from smoothride.thesis_data import RAMP_TESTS
+from smoothride.thesis import lab
+from smoothride.thesis.data import RAMP_TESTS
 from tests.conftest import INCH
 
 

@@ -10,8 +10,8 @@ import smoothride as sr
 from smoothride import InertialValveDamper, OrificeDamper, Valve
 from smoothride.kernel import layout as L
 from smoothride.kernel.roots import quartic_moduli
-from smoothride.presets import thesis_car, thesis_shock
 from smoothride.solvers.packing import damper_force
+from smoothride.thesis.presets import thesis_car, thesis_shock
 from tests.conftest import INCH, undamped
 
 

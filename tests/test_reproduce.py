@@ -7,9 +7,9 @@ import json
 
 import pytest
 
-from smoothride.presets import thesis_car
 from smoothride.reproduce.chapter2 import retuned_valve_car
 from smoothride.reproduce.report import SECTIONS, select
+from smoothride.thesis.presets import thesis_car
 from tests.conftest import run_cli
 
 _QUICK_REPORT: dict = {}
@@ -81,7 +81,7 @@ def test_table4_rows_are_all_simulated(report):
 def test_packaged_table5_equals_the_transcription_in_tests_data():
     from pathlib import Path
 
-    from smoothride.thesis_data import COMFORT_SURVEY
+    from smoothride.thesis.data import COMFORT_SURVEY
 
     path = Path(__file__).parent / "data" / "table5.csv"
     rows = [r for r in csv.reader(path.open()) if r and not r[0].startswith("#")]

@@ -9,7 +9,7 @@ import pytest
 
 import smoothride as sr
 from smoothride.dampers import OrificeDamper
-from smoothride.presets import thesis_car, thesis_full_car, thesis_half_car
+from smoothride.thesis.presets import thesis_car, thesis_full_car, thesis_half_car
 from smoothride.vehicles import Corner, RigidBodyVehicle, full_car, half_car
 from tests.conftest import INCH
 

@@ -11,10 +11,10 @@ import pytest
 from smoothride.dampers import LinearDamper, SkyhookDamper
 from smoothride.frequency import NotConvergedWarning, sine_steady_state
 from smoothride.frequency.transmissibility import closed_form
-from smoothride.presets import thesis_car
 from smoothride.roads import Sine
 from smoothride.simulation import simulate
 from smoothride.solvers import RK4
+from smoothride.thesis.presets import thesis_car
 from smoothride.units import INCH
 
 

@@ -12,10 +12,10 @@ import smoothride as sr
 from smoothride.batch import pack_columns, run_columns, run_fields
 from smoothride.identify.parameters import base_value
 from smoothride.parameters import PARAMETERS, apply
-from smoothride.presets import thesis_car
 from smoothride.response import Summary
 from smoothride.solvers.fixed_step import run_batch
 from smoothride.solvers.packing import pack_many
+from smoothride.thesis.presets import thesis_car
 
 ROAD = sr.Step(0.0254)
 NAME_SETS = [
@@ -101,8 +101,8 @@ def test_the_optimisers_candidate_columns_run_as_their_designed_cars_to_the_bit(
     candidate's design (_candidate, sized_valve), on the step and the sine it is judged on."""
     from smoothride.design.procedure import design_valve
     from smoothride.designer.optimize import _candidate, _candidate_fields
-    from smoothride.presets import thesis_shock
     from smoothride.solvers.packing import pack, write_columns
+    from smoothride.thesis.presets import thesis_shock
 
     base = design_valve(thesis_car(3), thesis_shock(3))
     rng = np.random.default_rng(3)

@@ -8,7 +8,7 @@ import pytest
 
 from smoothride.design import laws
 from smoothride.design.procedure import design_valve
-from smoothride.presets import thesis_car, thesis_shock
+from smoothride.thesis.presets import thesis_car, thesis_shock
 from tests.conftest import run_cli
 
 

@@ -17,10 +17,10 @@ import pytest
 
 import smoothride as sr
 from smoothride import parallel
-from smoothride.presets import thesis_car
 from smoothride.studies import engine, lock, store
 from smoothride.studies.cases import apply
 from smoothride.studies.spec import load_study, parse_study
+from smoothride.thesis.presets import thesis_car
 
 STUDY = """
 [study]
@@ -282,7 +282,7 @@ def test_shipped_thesis_study_is_a_plain_study():
     import tomllib
     from importlib.resources import files
 
-    raw = tomllib.loads(files("smoothride.studies").joinpath("data/thesis_design_study.toml").read_text())
+    raw = tomllib.loads(files("smoothride.thesis").joinpath("thesis_design_study.toml").read_text())
     study = parse_study(raw)
     assert study.n_cases == 669 * 9
     assert list(study.values[:9, study.names.index("valve.natural_frequency")]) == list(range(20, 181, 20))

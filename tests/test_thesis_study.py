@@ -18,8 +18,8 @@ from smoothride.design.equations import (
 )
 from smoothride.errors import ConfigError, ParameterError
 from smoothride.studies import regression, sobol
-from smoothride.studies import thesis_analysis as ta
-from smoothride.studies import thesis_study as ts
+from smoothride.thesis import analysis as ta
+from smoothride.thesis import study as ts
 from tests.conftest import run_cli
 
 INCH = 0.0254
@@ -138,8 +138,8 @@ def test_reduced_study_uses_the_first_rows_of_the_same_sobol_sequence(small_stud
 
 def test_best_of_nine_is_the_grid_minimum_of_independent_simulations(small_study, small_search):
     grid, _ = small_search
-    from smoothride.presets import thesis_car
     from smoothride.studies.cases import apply
+    from smoothride.thesis.presets import thesis_car
 
     car0 = thesis_car(1)
     names = small_study.names + ("valve.area_ratio", "valve.damping_ratio", "valve.natural_frequency")

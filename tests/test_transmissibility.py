@@ -17,7 +17,7 @@ from smoothride.frequency.transmissibility import (
     random_road_estimate,
     stepped_sine,
 )
-from smoothride.presets import thesis_car
+from smoothride.thesis.presets import thesis_car
 from tests.conftest import run_cli
 
 C = 1266.6

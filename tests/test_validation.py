@@ -21,9 +21,9 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from smoothride import presets
 from smoothride.config import load_config, vehicle_from_table
 from smoothride.errors import ConfigError, ParameterError, SmoothrideError
+from smoothride.thesis import presets
 from smoothride.units import quantity, registry
 
 SETTINGS = settings(
@@ -567,7 +567,7 @@ def test_adaptive_solver_stops_at_its_budget_with_a_clear_error():
     """Issue 14: the adaptive solver has a step and time budget and says so instead of running on."""
     import smoothride as sr
     from smoothride.errors import SolverError
-    from smoothride.presets import thesis_car
+    from smoothride.thesis.presets import thesis_car
 
     car = thesis_car(1)
     with pytest.raises(SolverError, match=r"budget of 500 right-hand-side evaluations at t = .* of 1\.3 s"):

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from smoothride import presets
 from smoothride.config import load_config, vehicle_from_table
 from smoothride.dampers import OrificeDamper
 from smoothride.errors import ConfigError, ParameterError
+from smoothride.thesis import presets
 from smoothride.vehicles import QuarterCar
 
 
@@ -27,10 +27,10 @@ def parse_shocks(text: str) -> list[int]:
     try:
         numbers = [int(s) for s in text.split(",") if s.strip()]
     except ValueError:
-        raise ParameterError(f"--shock = {text!r} is not a comma list of 1, 2, 3") from None
+        raise ParameterError(f"shocks = {text!r} is not a comma list of 1, 2, 3", parameter="shocks") from None
     bad = [n for n in numbers if n not in presets.SHOCKS]
     if bad or not numbers:
-        raise ParameterError(f"--shock = {text!r}: each shock must be 1, 2 or 3")
+        raise ParameterError(f"shocks = {text!r}: each shock must be 1, 2 or 3", parameter="shocks")
     return numbers
 
 
@@ -109,7 +109,8 @@ def design_inputs(vehicle=None, reference=None) -> tuple[QuarterCar, OrificeDamp
     if ref is None:
         orifices = [d for d in dampers.values() if isinstance(d, OrificeDamper)]
         if not orifices:
-            raise ConfigError(f"{vehicle}: give --reference DAMPER.toml or a conventional damper in the file")
+            raise ConfigError(f"{vehicle}: give reference DAMPER.toml or a conventional damper in the file",
+                              parameter="reference")
         ref = orifices[0]
     car = vehicle_from_table(table, ref)
     return car, ref, {"reference": car}

@@ -1,7 +1,8 @@
 """Command-line interface: a thin layer over the library.
 
 Each command parses its options, calls one library function and prints or writes what it returns.
-Library errors print one line, ``ErrorType: message``, and exit with status 2; no traceback.
+Library errors print one line, ``ErrorType: message``, the parameters they name shown as the command's
+flags, and exit with status 2; no traceback.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import warnings
 
 import click
 
+from smoothride.commands._options import flags
 from smoothride.commands.analyze import analyze
 from smoothride.commands.benchmark import benchmark
 from smoothride.commands.compare import compare
@@ -41,8 +43,9 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Console entry point: errors as one line (``ErrorType: message`` or ``Error: ...``, status 2), warnings
-    as one line each on stderr, no traceback.
+    """Console entry point: errors as one line (``ErrorType: message`` or ``Error: ...``, status 2), the
+    parameters a library error names shown as the command's flags
+    (:func:`smoothride.commands._options.flags`), warnings as one line each on stderr, no traceback.
 
     Parameters
     ----------
@@ -55,8 +58,10 @@ def main(argv: list[str] | None = None) -> None:
     except click.ClickException as exc:
         click.echo(f"Error: {exc.format_message()}", err=True)
         sys.exit(exc.exit_code)
-    except SmoothrideError as exc:
-        click.echo(f"{type(exc).__name__}: {exc}", err=True)
+    except SmoothrideError as exc:  # the group takes no option but --help and --version: args[0] is the command
+        args = sys.argv[1:] if argv is None else argv
+        names = flags(cli.commands.get(args[0]) if args else None)
+        click.echo(f"{type(exc).__name__}: {exc.named(names)}", err=True)
         sys.exit(2)
     except (click.exceptions.Abort, KeyboardInterrupt):
         click.echo("Interrupted.", err=True)

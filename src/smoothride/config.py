@@ -308,21 +308,11 @@ def damper_from_table(table: dict, where: str = "damper") -> Damper:
         raise ConfigError(str(exc)) from None
 
 
-def _actuator(table) -> Actuator:
+def _limits(table: _SemiActiveTable) -> dict[str, Any]:
+    """The fields every semi-active damper has, from the keys every semi-active table has."""
     bandwidth = 20.0 if table.actuator_bandwidth is None else table.actuator_bandwidth / (2.0 * math.pi)
-    return Actuator(bandwidth=bandwidth, rate_limit=table.rate_limit)
-
-
-def _semi_active(table, where: str) -> Damper:
-    limits = {"min_coefficient": table.min_coefficient, "max_coefficient": table.max_coefficient,
-              "actuator": _actuator(table)}
-    if isinstance(table, SkyhookTable):
-        return SkyhookDamper(sky_coefficient=table.sky_coefficient, **limits)
-    if isinstance(table, GroundhookTable):
-        return GroundhookDamper(ground_coefficient=table.ground_coefficient, **limits)
-    if isinstance(table, AddTable):
-        return AccelerationDrivenDamper(**limits)
-    return MixedSkyhookADDDamper(crossover_frequency=table.crossover_frequency, **limits)
+    return {"min_coefficient": table.min_coefficient, "max_coefficient": table.max_coefficient,
+            "actuator": Actuator(bandwidth=bandwidth, rate_limit=table.rate_limit)}
 
 
 def _damper(table: DamperTable, where: str) -> OrificeDamper | InertialValveDamper:
@@ -362,10 +352,10 @@ def _damper(table: DamperTable, where: str) -> OrificeDamper | InertialValveDamp
 _BUILDERS: dict[type[Table], Callable[[Any, str], Damper]] = {
     DamperTable: _damper,
     LinearTable: lambda t, where: LinearDamper(coefficient=t.coefficient),
-    SkyhookTable: _semi_active,
-    GroundhookTable: _semi_active,
-    AddTable: _semi_active,
-    ShAddTable: _semi_active,
+    SkyhookTable: lambda t, where: SkyhookDamper(sky_coefficient=t.sky_coefficient, **_limits(t)),
+    GroundhookTable: lambda t, where: GroundhookDamper(ground_coefficient=t.ground_coefficient, **_limits(t)),
+    AddTable: lambda t, where: AccelerationDrivenDamper(**_limits(t)),
+    ShAddTable: lambda t, where: MixedSkyhookADDDamper(crossover_frequency=t.crossover_frequency, **_limits(t)),
     InerterTable: lambda t, where: (ParallelInerterDamper if t.type == "inerter_parallel" else SeriesInerterDamper)(
         inertance=t.inertance, damping=t.damping),
 }

@@ -273,7 +273,8 @@ def _connect(address: str, timeout: float):
         return made["client"]
     if "error" in made:
         raise SchedulerError(f"scheduler {address}: cannot connect ({made['error']})")
-    raise SchedulerError(f"scheduler {address} did not answer within {timeout:g} s (--connect-timeout)")
+    raise SchedulerError(f"scheduler {address} did not answer within {timeout:g} s (connect_timeout)",
+                         parameter="connect_timeout")
 
 
 def _probe(address: str, host: str, port: int, greets: bool, timeout: float, deadline: float) -> None:
@@ -295,7 +296,7 @@ def _probe(address: str, host: str, port: int, greets: bool, timeout: float, dea
                              f"({error.strerror or error})")
     if "addresses" not in found:
         raise SchedulerError(f"scheduler {address}: the host {host!r} was not resolved within {timeout:g} s "
-                             f"(--connect-timeout)")
+                             f"(connect_timeout)", parameter="connect_timeout")
     try:
         with socket.create_connection((host, port), timeout=max(deadline - time.monotonic(), 0.01)) as sock:
             if greets:
@@ -307,7 +308,7 @@ def _probe(address: str, host: str, port: int, greets: bool, timeout: float, dea
         raise SchedulerError(f"scheduler {address} refused the connection "
                              f"(is a Dask scheduler running there?)") from None
     except TimeoutError:
-        raise SchedulerError(f"scheduler {address} did not answer within {timeout:g} s (--connect-timeout); "
-                          f"is it a Dask scheduler?") from None
+        raise SchedulerError(f"scheduler {address} did not answer within {timeout:g} s (connect_timeout); "
+                             f"is it a Dask scheduler?", parameter="connect_timeout") from None
     except OSError as exc:
         raise SchedulerError(f"scheduler {address}: cannot connect ({exc.strerror or exc})") from None

@@ -136,4 +136,5 @@ def check_memory(n_bytes: float, what: str, advice: str, limit: str | int | floa
     allowed = memory_limit(limit)
     if not n_bytes <= allowed:
         raise ResourceLimitError(f"{what} would need {_size(n_bytes)}, more than the limit of {_size(allowed)} "
-                                 f"(half the memory available, SMOOTHRIDE_MEMORY_LIMIT or --memory-limit): {advice}")
+                                 f"(half the memory available, SMOOTHRIDE_MEMORY_LIMIT or memory_limit): {advice}",
+                                 parameter="memory_limit")

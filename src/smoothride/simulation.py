@@ -278,5 +278,5 @@ def valve_travel(car: QuarterCar) -> float | None:
     float or None
         r_max [m].
     """
-    valve = getattr(car.damper, "valve", None)
+    valve = car.damper.valves()[0]
     return valve.max_opening if valve is not None else None

@@ -230,11 +230,9 @@ def base_orifice(damper) -> OrificeDamper:
     OrificeDamper
         Its orifice (its ``orifice_area`` is replaced by the tuning).
     """
-    if isinstance(damper, OrificeDamper):
-        return damper
-    if isinstance(damper, InertialValveDamper):
-        return damper.orifice
-    from smoothride.presets import thesis_shock
+    if damper.orifice_damper is not None:
+        return damper.orifice_damper
+    from smoothride.thesis.presets import thesis_shock
 
     return thesis_shock(2)
 

@@ -1,7 +1,8 @@
 """The roads of the benchmark: ISO 8608 classes at three speeds, the square edge, a pothole, the washboard.
 
-Every concept meets the same roads: a road is made from its spec, speed, duration and seed alone
-(:func:`smoothride.roads.registry.road_from_spec`), so two jobs that build it get the same samples.
+Every concept meets the same roads: a road's samples are made from the road, its speed, duration and
+seed alone (its ``profile``, :data:`smoothride.roads.registry.RoadAtSpeed`), so two jobs that build it
+get the same samples.
 A random road is faded in over :data:`FADE_IN` (a half-cosine window), so that no run starts
 with the step an ISO 8608 track has at t = 0 and the figures measure the road, not the start.
 """
@@ -12,8 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from smoothride.roads.events import BumpRoad, WashboardRoad
 from smoothride.roads.inputs import SampledProfile
-from smoothride.roads.registry import road_from_spec
+from smoothride.roads.iso8608 import ISO8608Road
+from smoothride.roads.registry import RoadAtSpeed
+from smoothride.units import INCH
 
 #: the fade-in of a random road [s]
 FADE_IN = 1.0
@@ -32,8 +36,8 @@ class RoadCase:
     ----------
     name : str
         Its label in tables and JSON (``iso8608:C``, ``edge``, ``pothole``, ``washboard``).
-    spec : str
-        The road spec of :func:`smoothride.roads.registry.road_from_spec`.
+    road : ISO8608Road, BumpRoad, WashboardRoad or ProfileRoad
+        The road (:data:`smoothride.roads.registry.RoadAtSpeed`); its ``spec`` is its text in tables and JSON.
     speed : float
         Forward speed [m/s].
     duration : float
@@ -47,7 +51,7 @@ class RoadCase:
     """
 
     name: str
-    spec: str
+    road: RoadAtSpeed
     speed: float
     duration: float
     seeds: tuple[int, ...] = (0,)
@@ -56,15 +60,15 @@ class RoadCase:
     @property
     def random(self) -> bool:
         """Whether the road is an ISO 8608 random road (averaged over its seeds)."""
-        return self.spec.startswith("iso8608:")
+        return isinstance(self.road, ISO8608Road)
 
     @property
     def key(self) -> str:
         """``name@speed`` [km/h], unique within a benchmark."""
         return f"{self.name}@{self.speed / KM_H:.0f}km/h"
 
-    def road(self, seed: int) -> SampledProfile:
-        """The road met with ``seed`` (faded in when random).
+    def profile(self, seed: int) -> SampledProfile:
+        """The road met at :attr:`speed` for :attr:`duration` with ``seed`` (faded in when random).
 
         Parameters
         ----------
@@ -76,7 +80,7 @@ class RoadCase:
         SampledProfile
             The profile in time.
         """
-        road = road_from_spec(self.spec, self.speed, self.duration, seed)
+        road = self.road.profile(self.speed, self.duration, seed)
         if not self.random:
             return road
         window = 0.5 - 0.5 * np.cos(np.pi * np.clip(road.times / FADE_IN, 0.0, 1.0))
@@ -109,11 +113,11 @@ def road_cases(classes=("A", "B", "C", "D", "E"), speeds_km_h=(30.0, 80.0, 130.0
     tuple of RoadCase
         The random roads, then the edge, pothole and washboard.
     """
-    out = [RoadCase(f"iso8608:{c}", f"iso8608:{c}", v * KM_H, random_duration, tuple(int(s) for s in seeds))
+    out = [RoadCase(f"iso8608:{c}", ISO8608Road(c), v * KM_H, random_duration, tuple(int(s) for s in seeds))
            for c in classes for v in speeds_km_h]
     if events:
-        out.append(RoadCase("edge", "bump:1:30", TWENTY_MPH, 1.5, comfort="vibration_dose_value"))
-        out.append(RoadCase("pothole", "pothole:1:0.3", TWENTY_MPH, 1.5, comfort="vibration_dose_value"))
+        out.append(RoadCase("edge", BumpRoad(1.0 * INCH, 30.0), TWENTY_MPH, 1.5, comfort="vibration_dose_value"))
+        out.append(RoadCase("pothole", BumpRoad(-1.0 * INCH, 0.3), TWENTY_MPH, 1.5, comfort="vibration_dose_value"))
     if washboard:
-        out.append(RoadCase("washboard", "washboard:1", THIRTY_MPH, 5.0))
+        out.append(RoadCase("washboard", WashboardRoad(1.0 * INCH), THIRTY_MPH, 5.0))
     return tuple(out)

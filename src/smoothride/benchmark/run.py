@@ -136,7 +136,7 @@ def benchmark_car(source: str | os.PathLike | None = None) -> tuple[QuarterCar, 
     from smoothride.benchmark.concepts import critical_damping
     from smoothride.config import load_config, vehicle_from_table
     from smoothride.dampers import LinearDamper
-    from smoothride.presets import thesis_car
+    from smoothride.thesis.presets import thesis_car
 
     if source is None or str(source) == "thesis":
         return with_lift(thesis_car(3)), THESIS_CAR_NAME
@@ -234,7 +234,7 @@ def run_benchmark(car: QuarterCar, settings: BenchmarkSettings, car_name: str = 
 
 
 def _road_row(rc: RoadCase, limit: float) -> dict:
-    return {"key": rc.key, "road": rc.name, "spec": rc.spec, "speed_m_s": rc.speed, "speed_km_h": rc.speed / KM_H,
+    return {"key": rc.key, "road": rc.name, "spec": rc.road.spec, "speed_m_s": rc.speed, "speed_km_h": rc.speed / KM_H,
             "duration_s": rc.duration, "seeds": list(rc.seeds), "comfort": rc.comfort, "travel_limit": limit}
 
 

@@ -359,7 +359,7 @@ def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
     travel = np.array([valve_travel(c) for c in cars], dtype=float)  # None -> NaN
     total = np.zeros((len(cars), 3))
     for seed in road_case.seeds:
-        road = road_case.road(seed)
+        road = road_case.profile(seed)
         road_times, road_heights = road_params(rows, road)
         values = run_rows(PackedCases(rows, road_times, road_heights, travel, np.ones(len(cars), dtype=bool)), road,
                           road_case.duration, metrics=PROXY_FIELDS)
@@ -384,7 +384,7 @@ def evaluate(car: QuarterCar, road_case: RoadCase) -> tuple[Measures, Measures]:
     """
     from smoothride.simulation import simulate
 
-    runs = [run_measures(simulate(car, road_case.road(seed), road_case.duration), car) for seed in road_case.seeds]
+    runs = [run_measures(simulate(car, road_case.profile(seed), road_case.duration), car) for seed in road_case.seeds]
     return mean_and_spread(runs)
 
 

@@ -69,7 +69,8 @@ def read_acceleration_csv(path: str | Path, time_unit: str | None = None, accele
     t_unit, a_unit = time_unit or t_unit, acceleration_unit or a_unit
     if t_unit is None or a_unit is None:
         raise ConfigError(f"{path}: the header {rows[0][:2]} does not name the units; write e.g. "
-                          f"'time [s],acceleration [m/s^2]' or give --time-unit and --acceleration-unit")
+                          f"'time [s],acceleration [m/s^2]' or give time_unit and acceleration_unit",
+                          parameter=("time_unit", "acceleration_unit"))
     t_scale = quantity(f"1 {unit_alias(t_unit)}", "s", "time unit")
     a_scale = quantity(f"1 {unit_alias(a_unit)}", "m/s^2", "acceleration unit")
     values = np.empty((len(rows) - 1, 2))
@@ -95,7 +96,7 @@ def read_acceleration_csv(path: str | Path, time_unit: str | None = None, accele
     if np.max(np.abs(dt - step)) > UNEVEN_TOLERANCE * step:
         if not resample:
             raise ConfigError(f"{path}: uneven sampling (steps from {dt.min():.4g} to {dt.max():.4g} s); "
-                              f"use --resample to interpolate onto a uniform {step:.4g} s step")
+                              f"use resample to interpolate onto a uniform {step:.4g} s step", parameter="resample")
         uniform = np.arange(t[0], t[-1] + 0.5 * step, step)
         a = np.interp(uniform, t, a)
         t = uniform

@@ -11,6 +11,7 @@ import numpy as np
 
 from smoothride.comfort.iso2631 import evaluate_vibration
 from smoothride.errors import ParameterError
+from smoothride.roads.registry import RoadAtSpeed
 
 
 @dataclass(frozen=True)
@@ -144,7 +145,7 @@ def vehicle_ride_metrics(response, vehicle) -> RideMetrics:
 RIDE_MODELS = ("quarter", "full")
 
 
-def compare_dampers(cars: dict, road_spec: str, speed: float, duration: float, seed: int = 0,
+def compare_dampers(cars: dict, road: RoadAtSpeed, speed: float, duration: float, seed: int = 0,
                     model: str = "quarter", track_correlation: float = 0.0, progress=None,
                     vehicle_name: str = "") -> tuple[dict, dict]:
     """Every car on the same road, the tire free to leave it: the documented comparison and the runs.
@@ -153,8 +154,8 @@ def compare_dampers(cars: dict, road_spec: str, speed: float, duration: float, s
     ----------
     cars : dict of str to QuarterCar
         The quarter cars (with ``model="full"``, their dampers go on the thesis's full car).
-    road_spec : str
-        A road of :func:`smoothride.roads.registry.road_from_spec` (``iso8608:C``, ``bump:1:0.3``, ...).
+    road : ISO8608Road, BumpRoad, WashboardRoad or ProfileRoad
+        The road (:data:`smoothride.roads.registry.RoadAtSpeed`), met at ``speed`` for ``duration``.
     speed : float
         Vehicle speed [m/s].
     duration : float
@@ -174,41 +175,41 @@ def compare_dampers(cars: dict, road_spec: str, speed: float, duration: float, s
     Returns
     -------
     doc : dict
-        ``road``, ``model``, ``vehicle`` (``name`` and the quarter car's masses [kg] and rates [N/m]),
-        ``speed_m_s``, ``duration_s``, ``seed``, ``units`` and, per damper, its
+        ``road`` (its spec, ``iso8608:C``), ``model``, ``vehicle`` (``name`` and the quarter car's masses [kg]
+        and rates [N/m]), ``speed_m_s``, ``duration_s``, ``seed``, ``units`` and, per damper, its
         :class:`RideMetrics` under ``dampers``.
     responses : dict
         The runs, by name.
     """
     from dataclasses import replace
 
-    from smoothride import presets
-    from smoothride.roads.iso8608 import iso8608_tracks
-    from smoothride.roads.registry import road_from_spec
+    from smoothride.roads.iso8608 import ISO8608Road
     from smoothride.simulation import simulate
+    from smoothride.thesis import presets
 
     if model not in RIDE_MODELS:
         raise ParameterError(f"model = {model!r} must be one of {', '.join(RIDE_MODELS)}")
-    road, right = road_from_spec(road_spec, speed, duration, seed), None
-    if model == "full" and road_spec.startswith("iso8608:"):
-        road, right = iso8608_tracks(road_spec.split(":", 1)[1], speed, duration, seed, track_correlation)
+    if model == "full" and isinstance(road, ISO8608Road):
+        profile, right = road.tracks(speed, duration, seed, track_correlation)
+    else:
+        profile, right = road.profile(speed, duration, seed), None
     results, responses = {}, {}
     for name, car in cars.items():
         if model == "full":
             full = presets.thesis_full_car(car.damper)
             full = replace(full, corners=tuple(replace(c, tire_can_lift=True) for c in full.corners))
-            responses[name] = simulate(full, road, duration, label=name, speed=speed, right_road=right)
+            responses[name] = simulate(full, profile, duration, label=name, speed=speed, right_road=right)
             results[name] = vehicle_ride_metrics(responses[name], full)
         else:
             lifting = replace(car, tire_can_lift=True)
-            responses[name] = simulate(lifting, road, duration, label=name)
+            responses[name] = simulate(lifting, profile, duration, label=name)
             results[name] = ride_metrics(responses[name], lifting.static_tire_load)
         if progress is not None:
             progress(name)
     first = next(iter(cars.values()))
     vehicle = {"name": vehicle_name or "the thesis's medium car (Chapter II)",
                **{k: getattr(first, k) for k in ("sprung_mass", "unsprung_mass", "suspension_rate", "tire_rate")}}
-    doc = {"road": road_spec, "model": model, "vehicle": vehicle, "speed_m_s": speed, "duration_s": duration,
+    doc = {"road": road.spec, "model": model, "vehicle": vehicle, "speed_m_s": speed, "duration_s": duration,
            "seed": seed,
            "units": RideMetrics.UNITS, "dampers": {name: r.as_dict() for name, r in results.items()}}
     return doc, responses

@@ -15,6 +15,32 @@ def echo_json(doc: dict) -> None:
     click.echo(json.dumps(strict(doc), indent=2, allow_nan=False))
 
 
+def flags(command: click.Command | None) -> dict[str, str]:
+    """The flags of ``command`` under the names the library gives what they set, for its errors
+    (:meth:`smoothride.errors.SmoothrideError.named`): each option's Python name (``fit_names`` for
+    ``--fit``, ``shocks`` for ``--shock``) and its flag's own name (``out`` for ``--out``,
+    ``memory_limit`` for ``--memory-limit``).
+
+    Parameters
+    ----------
+    command : click.Command or None
+        The command run; ``None``: none (no names).
+
+    Returns
+    -------
+    dict of str to str
+        Name -> flag.
+    """
+    out = {}
+    for param in getattr(command, "params", ()):
+        if isinstance(param, click.Option):
+            flag = param.opts[0]
+            out[flag.lstrip("-").replace("-", "_")] = flag
+            if param.name:
+                out[param.name] = flag
+    return out
+
+
 def json_option(what: str):
     return click.option("--json", "as_json", is_flag=True, help=f"Print {what} as a JSON object (see README).")
 

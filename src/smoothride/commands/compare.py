@@ -36,14 +36,16 @@ def compare(vehicle, road_spec, speed, duration, seed, model, track_correlation,
     """
     from smoothride.cars import cars_from_config, thesis_ride_cars
     from smoothride.comfort.ride import compare_dampers
+    from smoothride.commands._roads import parse_road
     from smoothride.report.compare import compare_text, in_units, write_compare
 
+    road = parse_road(road_spec)
     v = quantity(speed, "m/s", "--speed")
     t_end = quantity(duration, "s", "--duration")
     cars = thesis_ride_cars() if vehicle is None else cars_from_config(vehicle)
     with click.progressbar(length=len(cars), label=f"{road_spec} at {v * 3.6:.0f} km/h, {t_end:g} s",
                            file=sys.stderr, item_show_func=lambda name: name or "") as bar:
-        doc, responses = compare_dampers(cars, road_spec, v, t_end, seed, model, track_correlation,
+        doc, responses = compare_dampers(cars, road, v, t_end, seed, model, track_correlation,
                                          progress=lambda name: bar.update(1, name), vehicle_name=vehicle or "")
     if out_dir:
         write_compare(Path(out_dir), doc, responses)

@@ -52,8 +52,9 @@ def simulate(config, shocks, kind, height, velocity, amplitude, frequency, lengt
     with units, e.g. "3.0 lbf*s^2/in" or "525 kg").
     """
     from smoothride.cars import cars_from_config, parse_shocks
+    from smoothride.commands._roads import option_road
     from smoothride.report.summaries import summary_document, summary_text, write_histories
-    from smoothride.roads.registry import default_duration, option_road
+    from smoothride.roads.registry import default_duration
     from smoothride.simulation import run_warnings, simulate_many
     from smoothride.solvers import RK4, Adaptive
 

@@ -26,7 +26,7 @@ def thesis_study(n_combinations, xtol, sobol_base, out_dir) -> None:
     fitted_law.json), which `smoothride reproduce --study OUT` and `smoothride design --law
     fitted --law-file OUT/fitted_law.json` read.
     """
-    from smoothride.studies.thesis_analysis import STAGES, check_sobol_base, run_and_write, summary_lines
+    from smoothride.thesis.analysis import STAGES, check_sobol_base, run_and_write, summary_lines
 
     check_sobol_base(sobol_base)
     with click.progressbar(length=len(STAGES), label="thesis design study", file=sys.stderr,

@@ -1,6 +1,9 @@
 """Dampers: the conventional orifice damper, the inertial-valve damper, and the concepts to
-compare them with (linear, semi-active, inerter)."""
+compare them with (linear, semi-active, inerter).  Each damper class answers what is asked of it
+(:class:`~smoothride.dampers.base.BaseDamper`): its kernel values, its TOML table, its admittance,
+its plausible ranges."""
 
+from smoothride.dampers.base import BaseDamper
 from smoothride.dampers.inerter import ParallelInerterDamper, SeriesInerterDamper
 from smoothride.dampers.inertial_valve import InertialValveDamper, Valve
 from smoothride.dampers.linear import LinearDamper
@@ -27,6 +30,7 @@ __all__ = [
     "DAMPER_TYPES",
     "AccelerationDrivenDamper",
     "Actuator",
+    "BaseDamper",
     "BlowOff",
     "Damper",
     "GroundhookDamper",

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
+from smoothride.dampers.base import NO_CONCEPT, NO_VALVE, BaseDamper, TomlTable, quantity_text
 from smoothride.errors import ParameterError
 from smoothride.validation import in_range, non_negative, positive
 
@@ -57,6 +59,42 @@ def bernoulli_coefficient(piston_area, density, loss_coefficient=1.0):
     return loss_coefficient * piston_area * density / 2.0
 
 
+def orifice_entries(piston_area, orifice_area, viscous_coefficient, bernoulli_coefficient, compression_factor,
+                    rebound_factor, coulomb_friction, friction_velocity, blowoff) -> list:
+    """The orifice's entries of a packed row (:data:`~smoothride.dampers.base.ORIFICE_ENTRIES`) from
+    the fields of an :class:`OrificeDamper`, numbers or whole columns alike: eq. 2.5's
+    coefficients, the asymmetry, the friction and the blow-off (an infinite force without one).
+
+    Parameters
+    ----------
+    piston_area, orifice_area : numeric
+        A and Ac [m^2].
+    viscous_coefficient : numeric
+        Cv [N s/m].
+    bernoulli_coefficient : numeric
+        Cb [N s^2/m^2].
+    compression_factor, rebound_factor : numeric
+        The force factors [-].
+    coulomb_friction : numeric
+        Dry friction force [N].
+    friction_velocity : numeric
+        Its regularisation velocity [m/s].
+    blowoff : BlowOff or None
+        The blow-off valve (or a record of columns with its ``pressure`` and ``slope_ratio``).
+
+    Returns
+    -------
+    list
+        The entries [SI, entry by entry as smoothride.kernel.layout lists them].
+    """
+    if blowoff is None:
+        f_blow, slope = math.inf, 1.0
+    else:
+        f_blow, slope = blowoff.pressure * piston_area, blowoff.slope_ratio
+    return [piston_area, orifice_area, viscous_coefficient, bernoulli_coefficient, compression_factor,
+            rebound_factor, coulomb_friction, friction_velocity, f_blow, slope]
+
+
 @dataclass(frozen=True)
 class BlowOff:
     """A pressure-relief (blow-off) valve in parallel with the orifice.
@@ -79,9 +117,19 @@ class BlowOff:
         positive("blowoff.pressure", self.pressure, "Pa")
         in_range("blowoff.slope_ratio", self.slope_ratio, "-", 0.0, 1.0)
 
+    def toml_table(self) -> TomlTable:
+        """The ``[dampers.NAME.blowoff]`` table.
+
+        Returns
+        -------
+        dict of str to object
+            ``pressure`` with its unit, ``slope_ratio`` [-].
+        """
+        return {"pressure": quantity_text(self.pressure, "Pa"), "slope_ratio": self.slope_ratio}
+
 
 @dataclass(frozen=True)
-class OrificeDamper:
+class OrificeDamper(BaseDamper):
     """Conventional hydraulic damper: F = c(V) [Cv m V + Cb m^2 V^2 sign(V)], m = A / Ac (eq. 2.5).
 
     Sign convention: V = y' - x' (wheel minus body velocity) is positive in compression, and F
@@ -197,4 +245,114 @@ class OrificeDamper:
     def orifice_ratio(self) -> float:
         """m = A / Ac [-] (eq. 2.3)."""
         return self.piston_area / self.orifice_area
+
+    @cached_property
+    def orifice_values(self) -> tuple[float, ...]:
+        """The orifice's entries of a packed row (:func:`orifice_entries` of its fields), made once:
+        many cars of a batch share one orifice [SI, entry by entry as smoothride.kernel.layout lists them]."""
+        return tuple(orifice_entries(self.piston_area, self.orifice_area, self.viscous_coefficient,
+                                     self.bernoulli_coefficient, self.compression_factor, self.rebound_factor,
+                                     self.coulomb_friction, self.friction_velocity, self.blowoff))
+
+    def kernel_values(self, gravity: float, m1: float = 1.0, m2: float = 1.0) -> list[float]:
+        """The damper's entries of a packed row: its orifice's, no valves, the orifice force law.
+
+        Parameters
+        ----------
+        gravity : float
+            Gravitational acceleration [m/s^2] (not read: no valve).
+        m1, m2 : float
+            The car's masses [kg] (not read).
+
+        Returns
+        -------
+        list of float
+            The values of :data:`~smoothride.dampers.base.DAMPER_ENTRIES` [SI, entry by entry as
+            smoothride.kernel.layout lists them].
+        """
+        return [*self.orifice_values, *NO_VALVE, *NO_VALVE, *NO_CONCEPT]
+
+    def toml_table(self) -> TomlTable:
+        """The ``[dampers.NAME]`` table of ``type = "orifice"``: the coefficients, the friction
+        where there is some, the ``blowoff`` sub-table where there is one.
+
+        Returns
+        -------
+        dict of str to object
+            Key -> a quantity's text with its SI unit, or a factor [-].
+        """
+        table: TomlTable = {
+            "type": "orifice",
+            "piston_area": quantity_text(self.piston_area, "m^2"),
+            "orifice_area": quantity_text(self.orifice_area, "m^2"),
+            "viscous_coefficient": quantity_text(self.viscous_coefficient, "N*s/m"),
+            "bernoulli_coefficient": quantity_text(self.bernoulli_coefficient, "N*s^2/m^2"),
+            "compression_factor": self.compression_factor,
+            "rebound_factor": self.rebound_factor,
+        }
+        if self.coulomb_friction > 0.0:
+            table["coulomb_friction"] = quantity_text(self.coulomb_friction, "N")
+            table["friction_velocity"] = quantity_text(self.friction_velocity, "m/s")
+        if self.blowoff is not None:
+            table["blowoff"] = self.blowoff.toml_table()
+        return table
+
+    def plausible_ranges(self) -> dict[str, tuple[float, float, float, str]]:
+        """The piston area and the coefficients, with their plausible ranges.
+
+        Returns
+        -------
+        dict of str to tuple
+            ``damper.KEY`` -> (value, lower, upper, SI unit) [m^2, N s/m, N s^2/m^2].
+        """
+        return {"damper.piston_area": (self.piston_area, 1.0e-5, 1.0e-2, "m^2"),
+                "damper.viscous_coefficient": (self.viscous_coefficient, 1.0e-3, 1.0e5, "N*s/m"),
+                "damper.bernoulli_coefficient": (self.bernoulli_coefficient, 0.0, 1.0e4, "N*s^2/m^2")}
+
+    def plausibility_messages(self, unsprung_mass: float) -> list[str]:
+        """A message when the fixed orifice is larger than the piston.
+
+        Parameters
+        ----------
+        unsprung_mass : float
+            The car's unsprung mass [kg] (not read).
+
+        Returns
+        -------
+        list of str
+            The message, or none.
+        """
+        if self.orifice_area > self.piston_area:
+            return [f"damper.orifice_area = {self.orifice_area:.4g} m^2 is larger than the piston "
+                    f"({self.piston_area:.4g} m^2)"]
+        return []
+
+    @property
+    def orifice_damper(self) -> OrificeDamper:
+        """The damper itself."""
+        return self
+
+    def valves(self) -> tuple[None, None]:
+        """No valves.
+
+        Returns
+        -------
+        valves : tuple of None
+            ``(None, None)``.
+        """
+        return None, None
+
+    def quadratic_coefficients(self) -> tuple[float, float] | None:
+        """c1 = Cv m and c2 = Cb m^2 (eq. 2.5, m = A / Ac), times the mean of the compression and
+        rebound factors; ``None`` with Coulomb friction or a blow-off.
+
+        Returns
+        -------
+        tuple of float or None
+            c1 [N s/m] and c2 [N s^2/m^2].
+        """
+        if self.coulomb_friction != 0.0 or self.blowoff is not None:
+            return None
+        m, r = self.orifice_ratio, 0.5 * (self.compression_factor + self.rebound_factor)
+        return r * self.viscous_coefficient * m, r * self.bernoulli_coefficient * m**2
 

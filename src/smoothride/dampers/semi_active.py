@@ -12,8 +12,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
+import numpy as np
+
+from smoothride.dampers.base import ConceptDamper, TomlTable, concept_values, quantity_text
 from smoothride.errors import ParameterError
+from smoothride.kernel import layout as L
 from smoothride.validation import non_negative, positive
 
 
@@ -53,8 +58,104 @@ def _limits(min_coefficient: float, max_coefficient: float, actuator: object) ->
         raise ParameterError(f"damper.actuator must be an Actuator, got {type(actuator).__name__}")
 
 
+class _SemiActive(ConceptDamper):
+    """What the semi-active dampers share: c_min, c_max, the actuator, their packing and their table;
+    each law adds its code in the kernel, its own parameters and their keys."""
+
+    min_coefficient: float
+    max_coefficient: float
+    actuator: Actuator
+    #: the law's code in the kernel (``smoothride.kernel.layout.LAW_*``)
+    LAW: ClassVar[int]
+    #: the ``type`` of the damper's TOML table
+    TOML_TYPE: ClassVar[str]
+
+    def _law_values(self) -> tuple[float, float]:
+        """The law's gain c_sky or c_ground (0 for a two-state law) and crossover alpha (0 but for SH-ADD)."""
+        return 0.0, 0.0
+
+    def _law_table(self) -> TomlTable:
+        """The law's own keys of the damper's table."""
+        return {}
+
+    def kernel_values(self, gravity: float, m1: float = 1.0, m2: float = 1.0) -> list[float]:
+        """The damper's entries of a packed row: the law, its limits, gain and crossover, the actuator.
+
+        A law whose limits are equal (c_min = c_max) commands the same coefficient in every branch:
+        it is packed as one fixed branch (``LAW_FIXED``), without switches.
+
+        Parameters
+        ----------
+        gravity : float
+            Gravitational acceleration [m/s^2] (not read).
+        m1, m2 : float
+            The car's masses [kg] (not read).
+
+        Returns
+        -------
+        list of float
+            The values of :data:`~smoothride.dampers.base.DAMPER_ENTRIES` [SI, entry by entry as
+            smoothride.kernel.layout lists them].
+        """
+        c_min, c_max = self.min_coefficient, self.max_coefficient
+        gain, alpha = self._law_values()
+        actuator = self.actuator
+        return concept_values({
+            L.P_KIND: L.DAMPER_SEMI_ACTIVE, L.P_LAW: L.LAW_FIXED if c_min == c_max else self.LAW,
+            L.P_CMIN: c_min, L.P_CMAX: c_max, L.P_GAIN: gain, L.P_ALPHA: alpha, L.P_LAG: actuator.rate,
+            L.P_RATE_LIMIT: math.inf if actuator.rate_limit is None else actuator.rate_limit})
+
+    def toml_table(self) -> TomlTable:
+        """The ``[dampers.NAME]`` table: ``type``, the limits, the law's own keys, the actuator.
+
+        Returns
+        -------
+        dict of str to object
+            ``type`` and the quantities' texts with their units.
+
+        Notes
+        -----
+        The actuator's bandwidth is written in Hz and read as 2 pi f_a [rad/s], which the damper
+        divides by 2 pi again: the product and quotient round, so a bandwidth may come back one
+        unit in the last place off (20 Hz, the default, comes back as it is).
+        """
+        table = {"type": self.TOML_TYPE, "min_coefficient": quantity_text(self.min_coefficient, "N*s/m"),
+                 "max_coefficient": quantity_text(self.max_coefficient, "N*s/m"), **self._law_table(),
+                 "actuator_bandwidth": quantity_text(self.actuator.bandwidth, "Hz")}
+        if self.actuator.rate_limit is not None:
+            table["rate_limit"] = quantity_text(self.actuator.rate_limit, "N/m")
+        return table
+
+    def plausible_ranges(self) -> dict[str, tuple[float, float, float, str]]:
+        """c_max with its plausible range.
+
+        Returns
+        -------
+        dict of str to tuple
+            ``damper.max_coefficient`` -> (value, lower, upper, SI unit) [N s/m].
+        """
+        return {"damper.max_coefficient": (self.max_coefficient, 1.0, 1.0e6, "N*s/m")}
+
+    def admittance(self, omega: np.ndarray) -> np.ndarray | None:
+        """Y = c where c_min = c_max (the actuator holds c); ``None`` for a switching law.
+
+        Parameters
+        ----------
+        omega : ndarray
+            Angular frequencies [rad/s].
+
+        Returns
+        -------
+        ndarray or None
+            Complex Y, the shape of ``omega`` [N s/m].
+        """
+        if self.min_coefficient == self.max_coefficient:
+            return np.full(omega.shape, self.min_coefficient, dtype=complex)
+        return None
+
+
 @dataclass(frozen=True)
-class SkyhookDamper:
+class SkyhookDamper(_SemiActive):
     """Skyhook control (Karnopp, Crosby & Harwood 1974): the damper imitates a damper c_sky
     between the body and a fixed sky, F_sky = -c_sky x'.
 
@@ -84,15 +185,25 @@ class SkyhookDamper:
     max_coefficient: float
     sky_coefficient: float | None = None
     actuator: Actuator = field(default_factory=Actuator)
+    LAW: ClassVar[int] = L.LAW_SKYHOOK
+    TOML_TYPE: ClassVar[str] = "skyhook"
 
     def __post_init__(self) -> None:
         _limits(self.min_coefficient, self.max_coefficient, self.actuator)
         if self.sky_coefficient is not None:
             positive("damper.sky_coefficient", self.sky_coefficient, "N*s/m")
 
+    def _law_values(self) -> tuple[float, float]:
+        return 0.0 if self.sky_coefficient is None else self.sky_coefficient, 0.0
+
+    def _law_table(self) -> TomlTable:
+        if self.sky_coefficient is None:
+            return {}
+        return {"sky_coefficient": quantity_text(self.sky_coefficient, "N*s/m")}
+
 
 @dataclass(frozen=True)
-class GroundhookDamper:
+class GroundhookDamper(_SemiActive):
     """Groundhook control: the damper imitates a damper c_ground between the wheel and the
     ground, a force -c_ground y' on the wheel (so +c_ground y' on the body).
 
@@ -114,15 +225,25 @@ class GroundhookDamper:
     max_coefficient: float
     ground_coefficient: float | None = None
     actuator: Actuator = field(default_factory=Actuator)
+    LAW: ClassVar[int] = L.LAW_GROUNDHOOK
+    TOML_TYPE: ClassVar[str] = "groundhook"
 
     def __post_init__(self) -> None:
         _limits(self.min_coefficient, self.max_coefficient, self.actuator)
         if self.ground_coefficient is not None:
             positive("damper.ground_coefficient", self.ground_coefficient, "N*s/m")
 
+    def _law_values(self) -> tuple[float, float]:
+        return 0.0 if self.ground_coefficient is None else self.ground_coefficient, 0.0
+
+    def _law_table(self) -> TomlTable:
+        if self.ground_coefficient is None:
+            return {}
+        return {"ground_coefficient": quantity_text(self.ground_coefficient, "N*s/m")}
+
 
 @dataclass(frozen=True)
-class AccelerationDrivenDamper:
+class AccelerationDrivenDamper(_SemiActive):
     """The acceleration-driven damper, ADD (Savaresi, Silani & Bittanti 2005).
 
     The paper's law, with z the body's and t the wheel's position (up positive):
@@ -148,13 +269,15 @@ class AccelerationDrivenDamper:
     min_coefficient: float
     max_coefficient: float
     actuator: Actuator = field(default_factory=Actuator)
+    LAW: ClassVar[int] = L.LAW_ADD
+    TOML_TYPE: ClassVar[str] = "add"
 
     def __post_init__(self) -> None:
         _limits(self.min_coefficient, self.max_coefficient, self.actuator)
 
 
 @dataclass(frozen=True)
-class MixedSkyhookADDDamper:
+class MixedSkyhookADDDamper(_SemiActive):
     """The mixed skyhook-ADD law, SH-ADD (Savaresi & Spelta 2007).
 
     The paper's law (z body, t wheel): c_in = c_max if [z''^2 - alpha^2 z'^2 <= 0 and
@@ -184,10 +307,15 @@ class MixedSkyhookADDDamper:
     max_coefficient: float
     crossover_frequency: float
     actuator: Actuator = field(default_factory=Actuator)
+    LAW: ClassVar[int] = L.LAW_SH_ADD
+    TOML_TYPE: ClassVar[str] = "sh_add"
 
     def __post_init__(self) -> None:
         _limits(self.min_coefficient, self.max_coefficient, self.actuator)
         positive("damper.crossover_frequency", self.crossover_frequency, "rad/s")
 
+    def _law_values(self) -> tuple[float, float]:
+        return 0.0, self.crossover_frequency
 
-SEMI_ACTIVE_DAMPERS = (SkyhookDamper, GroundhookDamper, AccelerationDrivenDamper, MixedSkyhookADDDamper)
+    def _law_table(self) -> TomlTable:
+        return {"crossover_frequency": quantity_text(self.crossover_frequency, "rad/s")}

@@ -6,7 +6,7 @@ coefficients (:data:`smoothride.design.equations.EQ_2_14_COEFFICIENTS`) Speckhar
 squares.  Here a law is a :class:`TermSet` with one coefficient per term and a floor (eq. 2.14's
 20 rad/s), a :class:`FittedCoefficients` that is saved as JSON: :func:`eq_2_14_coefficients` is
 eq. 2.14 as printed, :func:`thesis_study_coefficients` its refit to the full-simulation study
-(:mod:`smoothride.studies.thesis_study`, fitted by :mod:`smoothride.studies.regression`).
+(:mod:`smoothride.thesis.study`, fitted by :mod:`smoothride.studies.regression`).
 
 A term set is a list of exponent pairs (p, q): the term (A/Ac)^p omega_2^q, or with
 ``log_inputs`` ln(A/Ac)^p ln(omega_2)^q.  With ``log_output`` the polynomial gives ln(omega_n).
@@ -353,7 +353,7 @@ THESIS_STUDY_LAW = {
     "floor": MIN_VALVE_FREQUENCY,
     "valid": {"area_ratio": [4.4886, 253.17], "wheel_frequency": [33.458, 93.406]},
     "info": {"target": "continuous optimum of the peak positive body jerk, 1-in step, 1.3 s (full simulation)",
-             "study": "smoothride/studies/data/thesis_design_study.toml (669 combinations, seed 1966)",
+             "study": "smoothride/thesis/thesis_design_study.toml (669 combinations, seed 1966)",
              "cv_10_fold": {"median_abs": 6.62, "mean_abs": 10.28, "p90_abs": 24.0, "within_5": 38.4}},
 }
 

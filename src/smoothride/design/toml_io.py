@@ -2,54 +2,34 @@
 
 from __future__ import annotations
 
-from smoothride.dampers import InertialValveDamper, OrificeDamper, Valve
-from smoothride.errors import ParameterError
+from smoothride.dampers import Damper
+from smoothride.dampers.base import quantity_text
 from smoothride.vehicles import QuarterCar
 
 
+def _value(value) -> str:
+    """A value of a table as TOML writes it: a text (a quantity with its unit, a name) quoted, a number in full."""
+    return f'"{value}"' if isinstance(value, str) else repr(value)
+
+
 def _q(value: float, unit: str) -> str:
-    return f'"{value!r} {unit}"'
+    return _value(quantity_text(value, unit))
 
 
-def _orifice_lines(d: OrificeDamper) -> list[str]:
-    lines = [
-        f"piston_area = {_q(d.piston_area, 'm^2')}",
-        f"orifice_area = {_q(d.orifice_area, 'm^2')}",
-        f"viscous_coefficient = {_q(d.viscous_coefficient, 'N*s/m')}",
-        f"bernoulli_coefficient = {_q(d.bernoulli_coefficient, 'N*s^2/m^2')}",
-        f"compression_factor = {d.compression_factor!r}",
-        f"rebound_factor = {d.rebound_factor!r}",
-    ]
-    if d.coulomb_friction > 0.0:
-        lines += [f"coulomb_friction = {_q(d.coulomb_friction, 'N')}",
-                  f"friction_velocity = {_q(d.friction_velocity, 'm/s')}"]
-    return lines
+def _lines(table: dict) -> list[str]:
+    """The ``key = value`` lines of a table's values (its sub-tables aside)."""
+    return [f"{key} = {_value(value)}" for key, value in table.items() if not isinstance(value, dict)]
 
 
-def _valve_lines(v: Valve) -> list[str]:
-    lines = [
-        f"mass = {_q(v.mass, 'kg')}",
-        f"spring_rate = {_q(v.spring_rate, 'N/m')}",
-        f"damping = {_q(v.damping, 'N*s/m')}",
-        f"max_area = {_q(v.max_area, 'm^2')}",
-        f"max_opening = {_q(v.max_opening, 'm')}",
-        f"flow_coefficient = {_q(v.flow_coefficient, 'N*s^2/m^2')}",
-    ]
-    if v.preload_force is not None:
-        lines.append(f"preload_force = {_q(v.preload_force, 'N')}")
-    if v.flow_coefficient_rebound is not None:
-        lines.append(f"flow_coefficient_rebound = {_q(v.flow_coefficient_rebound, 'N*s^2/m^2')}")
-    return lines
-
-
-def damper_table(name: str, damper: OrificeDamper | InertialValveDamper) -> str:
-    """A ``[dampers.NAME]`` table (with its ``blowoff`` and ``valve`` sub-tables).
+def damper_table(name: str, damper: Damper) -> str:
+    """A ``[dampers.NAME]`` table (with its sub-tables, such as ``blowoff`` and ``valve``), the
+    damper's own (:meth:`~smoothride.dampers.base.BaseDamper.toml_table`).
 
     Parameters
     ----------
     name : str
         The damper's name, the table key.
-    damper : OrificeDamper or InertialValveDamper
+    damper : Damper
         The damper to write.
 
     Returns
@@ -57,16 +37,11 @@ def damper_table(name: str, damper: OrificeDamper | InertialValveDamper) -> str:
     str
         TOML text, quantities written with their SI units.
     """
-    orifice = damper.orifice if isinstance(damper, InertialValveDamper) else damper
-    kind = "inertial_valve" if isinstance(damper, InertialValveDamper) else "orifice"
-    parts = [f'[dampers."{name}"]', f'type = "{kind}"', *_orifice_lines(orifice)]
-    if orifice.blowoff is not None:
-        parts += [f'\n[dampers."{name}".blowoff]', f"pressure = {_q(orifice.blowoff.pressure, 'Pa')}",
-                  f"slope_ratio = {orifice.blowoff.slope_ratio!r}"]
-    if isinstance(damper, InertialValveDamper):
-        parts += [f'\n[dampers."{name}".valve]', *_valve_lines(damper.valve)]
-        if damper.down_valve is not None:
-            parts += [f'\n[dampers."{name}".down_valve]', *_valve_lines(damper.down_valve)]
+    table = damper.toml_table()
+    parts = [f'[dampers."{name}"]', *_lines(table)]
+    for key, sub in table.items():
+        if isinstance(sub, dict):
+            parts += [f'\n[dampers."{name}".{key}]', *_lines(sub)]
     return "\n".join(parts) + "\n"
 
 
@@ -111,11 +86,5 @@ def write_cars_toml(cars: dict[str, QuarterCar], header: str = "") -> str:
     """
     first = next(iter(cars.values()))
     comment = "".join(f"# {line}\n" for line in header.splitlines())
-    tables = []
-    for name, car in cars.items():
-        if not isinstance(car.damper, (OrificeDamper, InertialValveDamper)):
-            raise ParameterError(f"{name}: a {type(car.damper).__name__} has no damper table here "
-                                 "(orifice and inertial_valve dampers only)")
-        tables.append(damper_table(name, car.damper))
-    body = "\n".join(tables)
+    body = "\n".join(damper_table(name, car.damper) for name, car in cars.items())
     return comment + vehicle_table(first) + "\n" + body

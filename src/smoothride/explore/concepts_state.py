@@ -57,7 +57,8 @@ class ConceptRun:
 def concept_run(results: BenchmarkResults, key: str, concept: str, index: int, seed: int | None = None) -> ConceptRun:
     """Re-simulate front point ``index`` of ``concept`` on road ``key``, through the benchmark's own functions:
     the concept's damper from its parameters (:func:`smoothride.benchmark.tuning.concept_of`), the road from
-    its spec, speed, duration and seed (:class:`smoothride.benchmark.roads.RoadCase`) and
+    its spec (read as ``--road`` reads it, :func:`smoothride.commands._roads.parse_road`), speed, duration and
+    seed (:class:`smoothride.benchmark.roads.RoadCase`) and
     :func:`smoothride.simulation.simulate`, as the benchmark ran it.
 
     Parameters
@@ -88,6 +89,7 @@ def concept_run(results: BenchmarkResults, key: str, concept: str, index: int, s
     from smoothride.benchmark.measures import run_measures
     from smoothride.benchmark.roads import RoadCase
     from smoothride.benchmark.tuning import concept_of
+    from smoothride.commands._roads import parse_road
 
     point = results.point(key, concept, index)
     row = results.road(key)
@@ -95,11 +97,11 @@ def concept_run(results: BenchmarkResults, key: str, concept: str, index: int, s
     seed = seeds[0] if seed is None else int(seed)
     if seed not in seeds:
         raise ParameterError(f"seed = {seed} must be one of the road's seeds ({', '.join(map(str, seeds))})")
-    case = RoadCase(row["road"], row["spec"], float(row["speed_m_s"]), float(row["duration_s"]), seeds,
-                    row.get("comfort", "comfort_weighted_rms"))
+    case = RoadCase(row["road"], parse_road(row["spec"]), float(row["speed_m_s"]), float(row["duration_s"]),
+                    seeds, row.get("comfort", "comfort_weighted_rms"))
     car = results.vehicle()
     tuned = car.with_damper(concept_of(car, concept).build(point["parameters"]))
-    road = case.road(seed)
+    road = case.profile(seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         response = simulate(tuned, road, case.duration, label=concept)

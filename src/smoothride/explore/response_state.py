@@ -14,12 +14,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from smoothride.commands._roads import option_road
 from smoothride.errors import ConfigError, ParameterError
 from smoothride.explore.common import _utf8
 from smoothride.explore.design_state import DESIGNED
 from smoothride.roads.inputs import SampledProfile, profile_from_text
-from smoothride.roads.iso8608 import iso8608_road
-from smoothride.roads.registry import DEFAULT_DURATION, default_duration, input_road
+from smoothride.roads.iso8608 import ISO8608Road
+from smoothride.roads.registry import DEFAULT_DURATION, default_duration
 from smoothride.simulation import simulate
 from smoothride.units import quantity
 from smoothride.validation import positive
@@ -74,7 +75,9 @@ class InputChoice:
 
 
 def road_for(choice: InputChoice):
-    """The road and duration of ``choice``, through the same registry as ``smoothride simulate``.
+    """The road and duration of ``choice``: a step, bump or sine read as ``smoothride simulate`` reads its
+    options (:func:`smoothride.commands._roads.option_road`), an :class:`~smoothride.roads.iso8608.ISO8608Road`
+    or the uploaded profile.
 
     Parameters
     ----------
@@ -96,18 +99,17 @@ def road_for(choice: InputChoice):
     """
     kind = choice.kind
     if kind == "step":
-        return input_road("step", {"height": choice.height}, labels={"height": "--height"}), DEFAULT_DURATION
+        return option_road("step", {"height": choice.height}), DEFAULT_DURATION
     if kind == "bump":
         values = {"height": choice.height, "length": choice.length, "speed": choice.speed}
-        return input_road("bump", values, labels={k: f"--{k}" for k in values}), DEFAULT_DURATION
+        return option_road("bump", values), DEFAULT_DURATION
     if kind == "sine":
-        road = input_road("sine", {"amplitude": choice.amplitude, "angular_frequency": choice.frequency},
-                          labels={"amplitude": "--amplitude", "angular_frequency": "--frequency"})
+        road = option_road("sine", {"amplitude": choice.amplitude, "angular_frequency": choice.frequency})
         return road, positive("--duration", quantity(choice.duration, "s", "--duration"), "s")
     if kind == "iso8608":
         duration = positive("--duration", quantity(choice.duration, "s", "--duration"), "s")
         speed = quantity(choice.road_speed, "m/s", "--speed")
-        return iso8608_road(choice.road_class, speed, duration, choice.seed), duration
+        return ISO8608Road(choice.road_class).profile(speed, duration, choice.seed), duration
     if kind == "profile":
         if choice.profile is None:
             raise ParameterError("--input profile needs a profile CSV: upload one")
@@ -130,7 +132,7 @@ def profile_from_upload(data: bytes | None, filename: str, speed: str | float | 
     filename : str
         Its name, for messages.
     speed : str, float or None
-        Forward speed for a distance profile (text with units, or SI) [m/s].
+        Forward speed for a distance profile (text with units, read as ``--speed``; blank: none; or SI) [m/s].
 
     Returns
     -------
@@ -147,7 +149,10 @@ def profile_from_upload(data: bytes | None, filename: str, speed: str | float | 
     data = data or b""
     if len(data) > MAX_PROFILE_BYTES:
         raise ConfigError(f"profile {filename}: {len(data)} bytes, more than the {MAX_PROFILE_BYTES} accepted")
-    return profile_from_text(_utf8(data, "profile", filename), filename, speed)
+    text = _utf8(data, "profile", filename)
+    if isinstance(speed, str):
+        speed = quantity(speed, "m/s", "--speed") if speed.strip() else None
+    return profile_from_text(text, filename, speed)
 
 
 def ride(cars: dict[str, QuarterCar], road, duration: float) -> dict:

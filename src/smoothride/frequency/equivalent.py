@@ -156,7 +156,8 @@ def quadratic_law(damper) -> QuadraticLaw | None:
     damper : Damper
         An :class:`~smoothride.dampers.OrificeDamper` without Coulomb friction or blow-off
         (eq. 2.5: c1 = Cv m, c2 = Cb m^2, m = A / Ac) or a
-        :class:`~smoothride.dampers.LinearDamper` (c2 = 0).
+        :class:`~smoothride.dampers.LinearDamper` (c2 = 0): a damper whose
+        :meth:`~smoothride.dampers.base.BaseDamper.quadratic_coefficients` it has.
 
     Returns
     -------
@@ -164,14 +165,8 @@ def quadratic_law(damper) -> QuadraticLaw | None:
         The law; ``None`` for any other damper (valves, semi-active laws, inerters, friction,
         blow-off: no classical closed-form linearisation here).
     """
-    from smoothride.dampers import LinearDamper, OrificeDamper
-
-    if isinstance(damper, LinearDamper):
-        return QuadraticLaw(damper.coefficient, 0.0)
-    if isinstance(damper, OrificeDamper) and damper.coulomb_friction == 0.0 and damper.blowoff is None:
-        m, r = damper.orifice_ratio, 0.5 * (damper.compression_factor + damper.rebound_factor)
-        return QuadraticLaw(r * damper.viscous_coefficient * m, r * damper.bernoulli_coefficient * m**2)
-    return None
+    coefficients = damper.quadratic_coefficients()
+    return None if coefficients is None else QuadraticLaw(*coefficients)
 
 
 @dataclass(frozen=True)

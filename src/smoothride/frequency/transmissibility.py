@@ -4,7 +4,8 @@ body jerk, suspension travel and dynamic tire load, against frequency (issue 16,
 - Linear dampers (``passive_linear``, ``inerter_parallel``, ``inerter_series``, and semi-active
   laws with c_min = c_max) have an exact transfer function, :func:`closed_form`: the car's two
   equations of motion in the frequency domain with the damper branch's admittance Y(j omega)
-  (F = Y V), solved in closed form.
+  (F = Y V, the damper's own :meth:`~smoothride.dampers.base.BaseDamper.admittance`), solved in
+  closed form.
 - Nonlinear and switching dampers are estimated two ways: :func:`stepped_sine`, the fundamental's
   gain of a converged sine run at each frequency (the describing function, through
   :func:`smoothride.frequency.steady_state.sine_steady_state`), and :func:`random_road_estimate`,
@@ -22,12 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from smoothride.dampers import (
-    LinearDamper,
-    OrificeDamper,
-    ParallelInerterDamper,
-    SeriesInerterDamper,
-)
+from smoothride.dampers import LinearDamper, OrificeDamper
 from smoothride.design.equations import damper_energy_per_cycle
 from smoothride.errors import ParameterError
 from smoothride.frequency.equivalent import quarter_car_gains
@@ -67,25 +63,6 @@ def default_frequencies(count: int = 40, band: tuple[float, float] = FREQUENCY_R
     return np.geomspace(lo, hi, count)
 
 
-def _linear_admittance(damper, omega: np.ndarray) -> np.ndarray | None:
-    """Y(j omega) of a linear damper branch, F = Y V [N s/m]; ``None`` for a nonlinear damper.
-
-    Linear c: Y = c; inerter b beside c: Y = c + j omega b; b in series with c:
-    1/Y = 1/c + 1/(j omega b); a semi-active law with c_min = c_max: Y = c (its actuator holds c)."""
-    s = 1j * omega
-    if isinstance(damper, LinearDamper):
-        return np.full(omega.shape, damper.coefficient, dtype=complex)
-    if isinstance(damper, ParallelInerterDamper):
-        return damper.damping + s * damper.inertance
-    if isinstance(damper, SeriesInerterDamper):
-        c, b = damper.damping, damper.inertance
-        return c * s * b / (c + s * b)
-    c_min, c_max = getattr(damper, "min_coefficient", None), getattr(damper, "max_coefficient", None)
-    if c_min is not None and c_min == c_max:
-        return np.full(omega.shape, c_min, dtype=complex)
-    return None
-
-
 def is_linear(car: QuarterCar) -> bool:
     """Whether ``car``'s transmissibility has a closed form (:func:`closed_form`).
 
@@ -100,7 +77,7 @@ def is_linear(car: QuarterCar) -> bool:
         True for a linear damper, an inerter layout, or a semi-active law with c_min = c_max on a
         tire that cannot lift.
     """
-    return not car.tire_can_lift and _linear_admittance(car.damper, np.ones(1)) is not None
+    return not car.tire_can_lift and car.damper.admittance(np.ones(1)) is not None
 
 
 def closed_form(car: QuarterCar, frequency) -> dict[str, np.ndarray]:
@@ -129,7 +106,7 @@ def closed_form(car: QuarterCar, frequency) -> dict[str, np.ndarray]:
                              f"{type(car.damper).__name__}{' with tire_can_lift' if car.tire_can_lift else ''}")
     f = np.asarray(frequency, dtype=float)
     w = 2.0 * math.pi * f
-    admittance = _linear_admittance(car.damper, w)
+    admittance = car.damper.admittance(w)
     assert admittance is not None  # is_linear(car), above
     return quarter_car_gains(car.sprung_mass, car.unsprung_mass, car.suspension_rate, car.tire_rate, admittance, w)
 
@@ -591,7 +568,7 @@ def default_cars() -> dict[str, QuarterCar]:
     dict of str to QuarterCar
         The cars, by name.
     """
-    from smoothride.presets import thesis_car, thesis_shock
+    from smoothride.thesis.presets import thesis_car, thesis_shock
     from smoothride.units import INCH
 
     cars = {f"shock #{n}": thesis_car(n) for n in (1, 2, 3)}

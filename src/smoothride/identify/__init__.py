@@ -8,8 +8,9 @@
   :mod:`~smoothride.identify.runs`: each kind as a batched least-squares problem;
 - :mod:`~smoothride.identify.fitting`: global start, least squares, intervals, bootstrap,
   identifiability;
-- :mod:`~smoothride.identify.api`: :func:`identify`, the one entry point;
-- :mod:`~smoothride.identify.lab_rig`: the thesis's lab valve identified from Tables 1-2.
+- :mod:`~smoothride.identify.api`: :func:`identify`, the one entry point.
+
+The thesis's lab valve, identified from Tables 1-2, is :mod:`smoothride.thesis.lab_rig`.
 """
 
 from smoothride.identify.api import identify, record_car

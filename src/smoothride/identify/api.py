@@ -45,7 +45,7 @@ def record_car(config=None, damper: str | None = None):
     if config is None and f"shock #{damper}" in cars:
         return f"shock #{damper}", cars[f"shock #{damper}"]
     where = config if config is not None else "the thesis car"
-    raise ConfigError(f"--damper {damper!r}: {where} has no such damper; one of {', '.join(cars)}")
+    raise ConfigError(f"damper {damper!r}: {where} has no such damper; one of {', '.join(cars)}", parameter="damper")
 
 
 def _check_car(car) -> None:
@@ -115,7 +115,7 @@ def identify(record, config=None, damper: str | None = None, fit_names="valve.na
     except ParameterError as exc:
         if isinstance(exc, ConfigError):
             raise
-        raise ParameterError(f"{where}: {exc}") from None
+        raise ParameterError(f"{where}: {exc}", parameter=exc.parameters) from None
     result = fit(problem, global_points=global_points, bootstrap=bootstrap, seed=seed)
     result.warnings[:0] = list(record.notes)
     return result

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from smoothride.dampers import InertialValveDamper
 from smoothride.errors import ParameterError
 from smoothride.identify._model import CANDIDATE_ERRORS, candidate_cars
 from smoothride.identify.fitting import Channel, Problem
@@ -17,22 +16,6 @@ from smoothride.identify.records import DynoRecord
 DYNO_PARAMETERS = ("damper.viscous_coefficient", "damper.bernoulli_coefficient", "damper.compression_factor",
                    "damper.rebound_factor", "damper.coulomb_friction", "blowoff.pressure", "blowoff.slope_ratio",
                    "damper.orifice_area", "damper.piston_area")
-
-
-def orifice_of(damper):
-    """The orifice damper of ``damper`` (its valve shut, as on a dyno at steady velocity).
-
-    Parameters
-    ----------
-    damper : OrificeDamper or InertialValveDamper
-        The damper.
-
-    Returns
-    -------
-    OrificeDamper
-        Its fixed orifice part.
-    """
-    return damper.orifice if isinstance(damper, InertialValveDamper) else damper
 
 
 def dyno_force(damper, velocity):
@@ -52,7 +35,7 @@ def dyno_force(damper, velocity):
     """
     from smoothride.solvers.packing import damper_force
 
-    return damper_force(orifice_of(damper), velocity)
+    return damper_force(damper.orifice_damper, velocity)
 
 
 def dyno_problem(record: DynoRecord, car, names, bounds=None) -> Problem:
@@ -81,8 +64,8 @@ def dyno_problem(record: DynoRecord, car, names, bounds=None) -> Problem:
     names = tuple(names)
     bad = [n for n in names if n not in DYNO_PARAMETERS]
     if bad:
-        raise ParameterError(f"--fit {bad[0]}: a dyno record fixes the damper's force law only "
-                             f"({', '.join(DYNO_PARAMETERS)})")
+        raise ParameterError(f"fit_names {bad[0]}: a dyno record fixes the damper's force law only "
+                             f"({', '.join(DYNO_PARAMETERS)})", parameter="fit_names")
     peak = float(np.max(np.abs(record.force)))
     parameters = make_parameters(car, names, bounds, scale=peak)
     v, f = record.velocity, record.force

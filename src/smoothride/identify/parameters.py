@@ -12,12 +12,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from smoothride.dampers import InertialValveDamper, OrificeDamper
 from smoothride.errors import ParameterError
 from smoothride.parameters import COLUMN_PARAMETERS, apply
 from smoothride.units import STANDARD_GRAVITY, angular_frequency, quantity
 
-#: every parameter ``--fit`` may name (a study's, and
+#: every parameter an identification may fit (``fit_names``: a study's, and
 #: :data:`smoothride.parameters.EXTRA_PARAMETERS`): path -> SI unit
 FITTABLE = COLUMN_PARAMETERS
 #: a car's parameters set through :func:`smoothride.parameters.apply`, the valve's travel kept
@@ -48,8 +47,8 @@ class Parameter:
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.low) and math.isfinite(self.high) and self.low < self.high):
-            raise ParameterError(f"--bounds {self.name} = {self.low:g}:{self.high:g} {self.unit}: needs two finite "
-                                 f"values, the lower first")
+            raise ParameterError(f"bounds {self.name} = {self.low:g}:{self.high:g} {self.unit}: needs two finite "
+                                 f"values, the lower first", parameter="bounds")
 
     def value(self, u):
         """The parameter at the normalised coordinate ``u`` (0 at ``low``, 1 at ``high``).
@@ -87,7 +86,7 @@ class Parameter:
 
 
 def parse_fit(text: str) -> tuple[str, ...]:
-    """The parameter names of ``--fit PARAM[,PARAM...]``, checked.
+    """The parameter names of ``fit_names`` (``--fit PARAM[,PARAM...]``), checked.
 
     Parameters
     ----------
@@ -106,13 +105,15 @@ def parse_fit(text: str) -> tuple[str, ...]:
     """
     names = tuple(n.strip() for n in str(text).split(",") if n.strip())
     if not names:
-        raise ParameterError("--fit names no parameter; give e.g. --fit valve.natural_frequency")
+        raise ParameterError("fit_names names no parameter; give e.g. fit_names='valve.natural_frequency'",
+                             parameter="fit_names")
     for n in names:
         if n not in FITTABLE:
-            raise ParameterError(f"--fit {n!r} is not a parameter that can be fitted; one of {', '.join(FITTABLE)}")
+            raise ParameterError(f"fit_names {n!r} is not a parameter that can be fitted; one of "
+                                 f"{', '.join(FITTABLE)}", parameter="fit_names")
     repeated = sorted({n for n in names if names.count(n) > 1})
     if repeated:
-        raise ParameterError(f"--fit names {repeated[0]!r} twice")
+        raise ParameterError(f"fit_names names {repeated[0]!r} twice", parameter="fit_names")
     return names
 
 
@@ -135,7 +136,7 @@ def _side(text: str, unit: str, name: str, other: str) -> float:
 
 
 def parse_bounds(items) -> dict[str, tuple[float, float]]:
-    """``--bounds PARAM=LOW:HIGH`` options as SI bounds.
+    """``bounds`` as ``PARAM=LOW:HIGH`` texts (the ``--bounds`` options) as SI bounds.
 
     Each bound is a quantity with its unit (``valve.natural_frequency=20 rad/s:200 rad/s``); a
     bare lower bound takes the upper's unit (``=20:200 rad/s``); dimensionless parameters take
@@ -162,18 +163,21 @@ def parse_bounds(items) -> dict[str, tuple[float, float]]:
         name = name.strip()
         low, sep2, high = rest.partition(":")
         if not sep or not sep2 or not low.strip() or not high.strip():
-            raise ParameterError(f"--bounds {item!r} must read PARAM=LOW:HIGH, e.g. "
-                                 f"valve.natural_frequency=20:200 rad/s")
+            raise ParameterError(f"bounds {item!r} must read PARAM=LOW:HIGH, e.g. "
+                                 f"valve.natural_frequency=20:200 rad/s", parameter="bounds")
         if name not in FITTABLE:
-            raise ParameterError(f"--bounds {name!r} is not a parameter that can be fitted; one of "
-                                 f"{', '.join(FITTABLE)}")
+            raise ParameterError(f"bounds {name!r} is not a parameter that can be fitted; one of "
+                                 f"{', '.join(FITTABLE)}", parameter="bounds")
         unit = FITTABLE[name]
         parts = high.strip().split(None, 1)
         high_unit = parts[1] if len(parts) == 2 and _is_number(parts[0]) else ""
-        lo = _side(low, unit, f"--bounds {name} (lower)", high_unit)
-        hi = _side(high, unit, f"--bounds {name} (upper)", "")
+        try:
+            lo = _side(low, unit, f"bounds {name} (lower)", high_unit)
+            hi = _side(high, unit, f"bounds {name} (upper)", "")
+        except ParameterError as exc:
+            raise ParameterError(str(exc), parameter="bounds") from None
         if not lo < hi:
-            raise ParameterError(f"--bounds {item!r}: the lower bound must be below the upper")
+            raise ParameterError(f"bounds {item!r}: the lower bound must be below the upper", parameter="bounds")
         out[name] = (lo, hi)
     return out
 
@@ -202,12 +206,12 @@ def base_value(car, name: str) -> float | None:
         The value [the parameter's SI unit].
     """
     damper = car.damper
-    orifice = damper.orifice if isinstance(damper, InertialValveDamper) else damper
-    valve = damper.valve if isinstance(damper, InertialValveDamper) else None
+    orifice = damper.orifice_damper
+    valve = damper.valves()[0]
     part, field = name.split(".", 1)
     if part == "vehicle":
         return float(getattr(car, field))
-    if not isinstance(orifice, OrificeDamper):
+    if orifice is None:
         return None
     if part == "damper":
         return float(getattr(orifice, field))
@@ -223,7 +227,7 @@ def base_value(car, name: str) -> float | None:
 
 
 def default_bounds(car, name: str, scale: float | None = None) -> tuple[float, float]:
-    """The box ``name`` is searched in when ``--bounds`` does not give one (SI).
+    """The box ``name`` is searched in when ``bounds`` do not give one (SI).
 
     A valve's natural frequency 10-400 rad/s, damping ratio 0.02-2, area ratio 1-10; the
     slope ratio of a blow-off 0-1; the preload 0 to 4 M g; the compression and rebound factors
@@ -249,7 +253,7 @@ def default_bounds(car, name: str, scale: float | None = None) -> tuple[float, f
     Raises
     ------
     ParameterError
-        When the car has no such part, or no default can be found (give ``--bounds``).
+        When the car has no such part, or no default can be found (give ``bounds``).
     """
     fixed = {"valve.natural_frequency": (10.0, 400.0), "valve.damping_ratio": (0.02, 2.0),
              "valve.area_ratio": (1.0, 10.0), "blowoff.slope_ratio": (0.0, 1.0),
@@ -257,10 +261,10 @@ def default_bounds(car, name: str, scale: float | None = None) -> tuple[float, f
     part = name.split(".", 1)[0]
     value = base_value(car, name)
     if value is None and part == "valve":
-        raise ParameterError(f"--fit {name}: the damper has no valve")
+        raise ParameterError(f"fit_names {name}: the damper has no valve", parameter="fit_names")
     if name in fixed:
         return fixed[name]
-    orifice = car.damper.orifice if isinstance(car.damper, InertialValveDamper) else car.damper
+    orifice = car.damper.orifice_damper
     if name == "valve.preload_force":
         weight = car.damper.valve.mass * STANDARD_GRAVITY
         return 0.0, 4.0 * weight
@@ -272,8 +276,8 @@ def default_bounds(car, name: str, scale: float | None = None) -> tuple[float, f
     if name == "blowoff.pressure" and value is None and scale:
         return 0.05 * scale / orifice.piston_area, 1.5 * scale / orifice.piston_area
     if value is None or not value > 0.0:
-        raise ParameterError(f"--fit {name}: no default range (the car's value is {value}); give "
-                             f"--bounds {name}=LOW:HIGH")
+        raise ParameterError(f"fit_names {name}: no default range (the car's value is {value}); give "
+                             f"bounds {name}=LOW:HIGH", parameter=("fit_names", "bounds"))
     return value / 4.0, value * 4.0
 
 
@@ -299,7 +303,8 @@ def make_parameters(car, names, bounds=None, scale: float | None = None) -> tupl
     bounds = dict(bounds or {})
     unknown = sorted(set(bounds) - set(names))
     if unknown:
-        raise ParameterError(f"--bounds {unknown[0]}: the parameter is not in --fit")
+        raise ParameterError(f"bounds {unknown[0]}: the parameter is not in fit_names",
+                             parameter=("bounds", "fit_names"))
     out = []
     for name in names:
         if name not in FITTABLE:

@@ -9,7 +9,7 @@ import numpy as np
 from smoothride.comfort import cams, indices, jerk_meter
 from smoothride.figures import finish, pyplot
 from smoothride.reproduce.base import Section, about, at_least, exactly, more_than, printed_digits
-from smoothride.thesis_data import COMFORT_SURVEY
+from smoothride.thesis.data import COMFORT_SURVEY
 from smoothride.units import INCH
 
 

@@ -15,7 +15,6 @@ from smoothride.design.procedure import retune_valve
 from smoothride.figures import finish, pyplot
 from smoothride.frequency import SineResult, sine_steady_state
 from smoothride.frequency.steady_state import MAX_CYCLES, TOLERANCE
-from smoothride.presets import thesis_car
 from smoothride.reproduce.base import (
     Section,
     at_least,
@@ -30,6 +29,7 @@ from smoothride.reproduce.base import (
 from smoothride.roads import Step
 from smoothride.simulation import simulate, simulate_batch
 from smoothride.solvers import RK4
+from smoothride.thesis.presets import thesis_car
 from smoothride.units import INCH
 
 #: the default of every valve-frequency sweep in the report (Fig. 10, its fine sweep, the best-frequency

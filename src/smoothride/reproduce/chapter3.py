@@ -9,17 +9,17 @@ from dataclasses import replace
 
 import numpy as np
 
-from smoothride import lab
 from smoothride.dampers import InertialValveDamper
 from smoothride.design import equations as eq
 from smoothride.design.procedure import retune_valve
 from smoothride.figures import finish, pyplot
-from smoothride.presets import thesis_car
 from smoothride.reproduce.base import Section, at_least, at_most, more_than, printed_digits
 from smoothride.roads import Step
 from smoothride.simulation import simulate_batch
 from smoothride.solvers.packing import damper_force
-from smoothride.thesis_data import VISCOSITY_REYN
+from smoothride.thesis import lab
+from smoothride.thesis.data import VISCOSITY_REYN
+from smoothride.thesis.presets import thesis_car
 from smoothride.units import INCH, POUND_FORCE
 
 _LB_S2_IN = POUND_FORCE / INCH
@@ -117,7 +117,7 @@ def _identified_valve(sec: Section, quick: bool) -> None:
     """The rig's valve identified from Table 1's inertial rows, Table 2's predicted, and the 29 % / 19 %
     headline with it (issue 15, part 4): findings, numbers and a table added to ``sec``, its verdict
     and its other numbers untouched."""
-    from smoothride.identify.lab_rig import FIT_COLUMNS, identify_lab_valve, peak_errors
+    from smoothride.thesis.lab_rig import FIT_COLUMNS, identify_lab_valve, peak_errors
 
     p = 2  # natural frequency and travel
     lv = identify_lab_valve(global_points=8 if quick else 32, starts=1 if quick else 2, bootstrap=0 if quick else 8,
@@ -340,8 +340,8 @@ def half_car(quick: bool = False) -> Section:
     Section
         Its claim, findings, numbers, tables, figures and verdict.
     """
-    from smoothride.presets import HALF_CAR_SPEED_IPS, thesis_half_car
     from smoothride.simulation import simulate
+    from smoothride.thesis.presets import HALF_CAR_SPEED_IPS, thesis_half_car
     from smoothride.units import quantity
 
     sec = Section("fig30_31", "Figures 30-31: the half car of Appendix D at 30 mph",
@@ -407,7 +407,7 @@ def release_overshoot(holes: int, oil: str, displacement_in: float) -> float:
     holes : int
         Orifice holes of the piston: 24 or 18.
     oil : str
-        The oil, a key of :data:`~smoothride.thesis_data.VISCOSITY_REYN`.
+        The oil, a key of :data:`~smoothride.thesis.data.VISCOSITY_REYN`.
     displacement_in : float
         Initial displacement of the body [in].
 
@@ -437,7 +437,7 @@ def table_4(quick: bool = False) -> Section:
     Section
         Its claim, findings, numbers, tables, figures and verdict.
     """
-    from smoothride.thesis_data import RELEASE_TESTS
+    from smoothride.thesis.data import RELEASE_TESTS
 
     sec = Section("table4", "Table 4: release from a displaced position",
                   "Released from a displaced position, the rig's body overshoots 0-50 % depending on oil and holes; "

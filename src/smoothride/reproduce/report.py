@@ -35,7 +35,7 @@ SECTIONS: dict[str, Callable[[bool], Section]] = {
 
 
 def select(only: str | None) -> list[str]:
-    """Section keys from a ``--only`` comma list (all when ``None``).
+    """Section keys from the comma list ``only`` (``--only``; all when ``None``).
 
     Parameters
     ----------
@@ -57,7 +57,8 @@ def select(only: str | None) -> list[str]:
     keys = [k.strip() for k in only.split(",") if k.strip()]
     unknown = [k for k in keys if k not in SECTIONS]
     if unknown:
-        raise ParameterError(f"--only: unknown section {unknown[0]!r}; choose from {', '.join(SECTIONS)}")
+        raise ParameterError(f"only: unknown section {unknown[0]!r}; choose from {', '.join(SECTIONS)}",
+                             parameter="only")
     return keys
 
 

@@ -372,7 +372,44 @@ def read_profile_csv(path: str | Path, speed: float | None = None) -> SampledPro
     return profile_from_text(read_text_file(path, "profile"), path, speed)
 
 
-def profile_from_text(text: str, source: str | Path, speed: float | str | None = None) -> SampledProfile:
+@dataclass(frozen=True)
+class ProfileRoad:
+    """A road profile CSV (``profile:FILE.csv``, the format of :func:`read_profile_csv`), met at a speed.
+
+    Parameters
+    ----------
+    path : str
+        The CSV file.
+    """
+
+    path: str
+
+    @property
+    def spec(self) -> str:
+        """The road as text, ``profile:FILE.csv``."""
+        return f"profile:{self.path}"
+
+    def profile(self, speed: float, duration: float, seed: int = 0) -> SampledProfile:
+        """The file's profile, a distance profile met at ``speed`` (:func:`read_profile_csv`).
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed [m/s].
+        duration : float
+            How long the road must last [s]; not used (the profile holds its last height).
+        seed : int
+            Not used: the profile is not random.
+
+        Returns
+        -------
+        SampledProfile
+            The profile in time, SI.
+        """
+        return read_profile_csv(self.path, speed)
+
+
+def profile_from_text(text: str, source: str | Path, speed: float | None = None) -> SampledProfile:
     """A road profile from the text of a profile CSV (the format of :func:`read_profile_csv`), in memory.
 
     Every check and message of ``smoothride simulate --profile``: at least a header and two rows of two
@@ -385,9 +422,8 @@ def profile_from_text(text: str, source: str | Path, speed: float | str | None =
         The CSV's content.
     source : str or Path
         Where it came from (its path, an uploaded file's name), for messages.
-    speed : float, str or None
-        Forward speed for a distance profile [m/s], or its text with units (``"20 mph"``, read as
-        ``--speed``; a blank text is no speed).
+    speed : float or None
+        Forward speed for a distance profile [m/s].
 
     Returns
     -------
@@ -400,7 +436,7 @@ def profile_from_text(text: str, source: str | Path, speed: float | str | None =
         When the text is too short, a unit or a row cannot be read, or a distance profile comes
         without a speed.
     ParameterError
-        When the speed's text does not parse, or the samples make no profile (times not increasing).
+        When the samples make no profile (times not increasing).
     """
     from smoothride.units import csv_rows, quantity
 
@@ -416,8 +452,6 @@ def profile_from_text(text: str, source: str | Path, speed: float | str | None =
     if axis_name.startswith(("t", "time")):
         t = data[:, 0] * quantity(f"1 {axis_unit}", "s", f"profile time unit {axis_unit!r}")
         return SampledProfile(t, z)
-    if isinstance(speed, str):
-        speed = quantity(speed, "m/s", "--speed") if speed.strip() else None
     if speed is None:
         raise ConfigError(f"profile {source} is given against distance: a speed is needed")
     x = data[:, 0] * quantity(f"1 {axis_unit}", "m", f"profile distance unit {axis_unit!r}")

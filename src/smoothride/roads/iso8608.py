@@ -21,6 +21,7 @@ independent cosines).  Units: distance [m], height [m], spatial frequency [cycle
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -288,3 +289,65 @@ def iso8608_tracks(road_class: str, speed: float, duration: float, seed: int = 0
     length = max(v * positive("duration", duration, "s") + 5.0, 1.05 / SPATIAL_FREQUENCY_RANGE[0])
     x, left, right = road_tracks(road_class, length, 0.05, seed, correlation)
     return SampledProfile.from_distance(x, left, v), SampledProfile.from_distance(x, right, v)
+
+
+@dataclass(frozen=True)
+class ISO8608Road:
+    """A random road of an ISO 8608 class (``iso8608:C``), met at a speed for a time with a seed.
+
+    Parameters
+    ----------
+    road_class : str
+        "A" (very good) to "H" (very poor).
+    """
+
+    road_class: str
+
+    def __post_init__(self) -> None:
+        class_reference_psd(self.road_class)
+
+    @property
+    def spec(self) -> str:
+        """The road as text, ``iso8608:C``."""
+        return f"iso8608:{self.road_class}"
+
+    def profile(self, speed: float, duration: float, seed: int = 0) -> SampledProfile:
+        """The road met at ``speed`` for ``duration`` (:func:`iso8608_road`).
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed [m/s].
+        duration : float
+            How long the road must last [s].
+        seed : int
+            Seed of the random phases.
+
+        Returns
+        -------
+        SampledProfile
+            The track in time.
+        """
+        return iso8608_road(self.road_class, speed, duration, seed)
+
+    def tracks(self, speed: float, duration: float, seed: int = 0,
+               correlation: float = 0.0) -> tuple[SampledProfile, SampledProfile]:
+        """The left and right tracks met at ``speed`` for ``duration`` (:func:`iso8608_tracks`).
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed [m/s].
+        duration : float
+            How long the road must last [s].
+        seed : int
+            Seed of the random phases.
+        correlation : float
+            rho of :func:`road_tracks`, 0 to 1 [-].
+
+        Returns
+        -------
+        left, right : SampledProfile
+            The two tracks in time.
+        """
+        return iso8608_tracks(self.road_class, speed, duration, seed, correlation)

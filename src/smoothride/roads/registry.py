@@ -1,12 +1,15 @@
-"""One registry of road kinds and their parameters, used by the CLI, parameter studies and configs.
+"""One registry of road kinds: the thesis's deterministic inputs and the roads met at speed.
 
 Two families:
 
 - the thesis's deterministic inputs (:data:`INPUTS`: ``step``, ``ramp``, ``sine``, ``bump``), each
   with its parameters, their SI units and defaults, built by :func:`input_road` from values
   with units (a TOML table, CLI options);
-- roads met at speed for ride comfort (:func:`road_from_spec`): ``iso8608:C``, ``bump[:IN[:M]]``,
-  ``pothole[:IN[:M]]``, ``washboard[:IN]`` and ``profile:FILE.csv``.
+- roads met at speed for ride comfort (:data:`RoadAtSpeed`): :class:`~smoothride.roads.iso8608.ISO8608Road`,
+  :class:`~smoothride.roads.events.BumpRoad` (a bump or pothole), :class:`~smoothride.roads.events.WashboardRoad`
+  and :class:`~smoothride.roads.inputs.ProfileRoad`, each made into samples for a speed, a duration and a
+  seed by its ``profile`` and written as text by its ``spec`` (``iso8608:C``, ``bump:1:0.3``); the
+  command line's text is read into them in :mod:`smoothride.commands._roads`.
 """
 
 from __future__ import annotations
@@ -14,11 +17,14 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from smoothride.errors import ConfigError, ParameterError
-from smoothride.roads.events import bump_road, washboard_road
-from smoothride.roads.inputs import Ramp, SampledProfile, Sine, SquareBump, Step, read_profile_csv
-from smoothride.roads.iso8608 import iso8608_road
-from smoothride.units import INCH, angular_frequency, quantity
+from smoothride.errors import ConfigError
+from smoothride.roads.events import BumpRoad, WashboardRoad
+from smoothride.roads.inputs import ProfileRoad, Ramp, Sine, SquareBump, Step
+from smoothride.roads.iso8608 import ISO8608Road
+from smoothride.units import angular_frequency, quantity
+
+#: a road met at speed: its ``profile(speed, duration, seed)`` are its samples, its ``spec`` its text
+RoadAtSpeed = ISO8608Road | BumpRoad | WashboardRoad | ProfileRoad
 
 
 @dataclass(frozen=True)
@@ -87,35 +93,6 @@ def input_road(kind: str, values: Mapping[str, object], where: str = "input",
     return spec.build(*args)
 
 
-def option_road(kind: str, options: Mapping[str, object], profile=None):
-    """The road of ``smoothride simulate --input KIND``: an input of :data:`INPUTS` from the options
-    that apply to it (the others ignored), or ``profile`` (a CSV, met at ``options["speed"]`` if its
-    first column is distance).
-
-    Parameters
-    ----------
-    kind : str
-        One of :data:`INPUTS` or ``"profile"``.
-    options : mapping
-        Parameter name -> value with units, ``None`` where not given.
-    profile : path or None
-        The profile CSV, for ``kind="profile"``.
-
-    Returns
-    -------
-    road
-        The road.
-    """
-    if kind == "profile":
-        if profile is None:
-            raise ParameterError("--input profile needs --profile FILE.csv")
-        speed = options.get("speed")
-        return read_profile_csv(profile, None if speed is None else quantity(speed, "m/s", "--speed"))
-    applies = INPUTS[kind].parameters if kind in INPUTS else {}
-    labels = {k: "--frequency" if k == "angular_frequency" else f"--{k}" for k in options}
-    return input_road(kind, {k: v for k, v in options.items() if v is not None and k in applies}, labels=labels)
-
-
 #: simulated time of the thesis's program (Appendix F) [s], for inputs that do not set their own
 DEFAULT_DURATION = 1.3
 
@@ -135,50 +112,3 @@ def default_duration(road) -> float:
         The duration [s].
     """
     return max(DEFAULT_DURATION, getattr(road, "end_time", DEFAULT_DURATION))
-
-
-def road_from_spec(spec: str, speed: float, duration: float, seed: int = 0) -> SampledProfile:
-    """``iso8608:C``, ``bump[:HEIGHT_in[:LENGTH_m]]``, ``pothole[:DEPTH_in[:LENGTH_m]]``,
-    ``washboard[:AMPLITUDE_in]`` or ``profile:FILE.csv`` (distance or time vs height, units in the
-    header, e.g. ``distance [m],height [mm]``).
-
-    Parameters
-    ----------
-    spec : str
-        The road, as above; heights in inches, lengths in metres.
-    speed : float
-        Forward speed [m/s].
-    duration : float
-        How long the road must last [s].
-    seed : int
-        Seed of a random (ISO 8608) road.
-
-    Returns
-    -------
-    SampledProfile
-        The road in time.
-
-    Raises
-    ------
-    ParameterError
-        When ``spec`` names no road or its numbers do not parse.
-    """
-    kind, *args = spec.split(":")
-    if kind == "profile":
-        if not args:
-            raise ParameterError("--road profile:FILE.csv needs a file")
-        return read_profile_csv(":".join(args), speed)
-    try:
-        values = [float(a) for a in args] if kind != "iso8608" else []
-    except ValueError:
-        raise ParameterError(f"--road {spec!r}: the numbers after ':' must be numbers") from None
-    if kind == "iso8608":
-        if len(args) != 1:
-            raise ParameterError(f"--road {spec!r}: write iso8608:A ... iso8608:H")
-        return iso8608_road(args[0], speed, duration, seed)
-    if kind in ("bump", "pothole"):
-        h = (values[0] if values else 1.0) * INCH * (1 if kind == "bump" else -1)
-        return bump_road(h, values[1] if len(values) > 1 else 0.3, speed)
-    if kind == "washboard":
-        return washboard_road((values[0] if values else 1.0) * INCH, speed, duration)
-    raise ParameterError(f"--road {spec!r}: use iso8608:CLASS, bump, pothole, washboard or profile:FILE.csv")

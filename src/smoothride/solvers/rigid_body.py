@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from smoothride.dampers import InertialValveDamper, OrificeDamper
 from smoothride.errors import ParameterError, SolverError
 from smoothride.response import VehicleResponse
 from smoothride.solvers import modes
@@ -62,7 +61,7 @@ def run(vehicle: RigidBodyVehicle, road, duration: float, speed: float | None = 
     duration = positive("duration", duration, "s")
     cars = vehicle.corner_cars()
     for car in cars:
-        if not isinstance(car.damper, (OrificeDamper, InertialValveDamper)):
+        if car.damper.orifice_damper is None:
             raise ParameterError(f"the rigid-body kernel takes orifice and inertial-valve dampers only, not "
                                  f"{type(car.damper).__name__}; simulate a QuarterCar for the damper concepts")
     steps = [modes.checked_step(car, dt) for car in cars]
@@ -103,6 +102,6 @@ def run(vehicle: RigidBodyVehicle, road, duration: float, speed: float | None = 
         sig[f"{c.name}.damper_energy"] = states[:, b + K.C_E]
         u = sig["heave_displacement"] + c.longitudinal * sig["pitch"] + c.lateral * sig["roll"]
         sig[f"{c.name}.suspension_travel"] = sig[f"{c.name}.wheel_displacement"] - u
-        if isinstance(c.damper, InertialValveDamper):
+        if c.damper.has_valve:
             sig[f"{c.name}.valve_opening"] = states[:, b + K.C_R1]
     return VehicleResponse(times, sig, {"solver": "rk4", "dt": h, "speed": speed, "delays": geo[:, 2].tolist()}, label)

@@ -34,7 +34,7 @@ def base_car(raw: dict) -> QuarterCar:
     ConfigError
         If ``[base]`` has an unknown key or preset, or its car file lacks the vehicle or the damper.
     """
-    from smoothride import presets
+    from smoothride.thesis import presets
 
     base = raw.get("base", {"preset": 1})
     unknown = sorted(set(base) - {"preset", "config", "damper", "valve_travel", "design_step"})
@@ -172,7 +172,7 @@ def _parsed(job_json: str):
         changed = ", ".join(f"{key} ({path})" for key, path, _ in study.inputs) or "the package or its kernel"
         raise ConfigError(f"this process sees another study than the sweep started with: {changed} "
                           f"changed (or the process runs another smoothride); rerun the sweep into "
-                          f"another --out folder")
+                          f"another out folder", parameter="out")
     return study, base_car(raw), road(raw), raw
 
 

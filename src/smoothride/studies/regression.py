@@ -17,7 +17,7 @@ The terms are a :class:`smoothride.design.laws.TermSet`; the law fitted is saved
 :class:`smoothride.design.laws.FittedCoefficients`.  With ``log_output`` the fit is to
 ln(omega_n), i.e. it minimises relative rather than absolute errors.
 
-Pure numpy; nothing here simulates.  :mod:`smoothride.studies.thesis_study` produces the data.
+Pure numpy; nothing here simulates.  :mod:`smoothride.thesis.study` produces the data.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@ model over independent uniform inputs, by ``scipy.stats.sobol_indices``.
 
 The design study behind eq. 2.14 (Chapter II) takes them of the optimum valve natural frequency
 [rad/s] and of eq. 2.14's jerk penalty over its eight parameters
-(:func:`smoothride.studies.thesis_analysis.sensitivity`).
+(:func:`smoothride.thesis.analysis.sensitivity`).
 """
 
 from __future__ import annotations

@@ -153,7 +153,8 @@ def read_manifest(out: Path) -> dict:
         raise Unreadable("not a manifest (no study hash)")
     if doc.get("format", 1) != FORMAT:
         raise ConfigError(f"{out} holds results written by another smoothride (manifest format "
-                          f"{doc.get('format', 1)!r}, this one writes {FORMAT}); use another --out folder")
+                          f"{doc.get('format', 1)!r}, this one writes {FORMAT}); use another out folder",
+                          parameter="out")
     needed = (("chunks", list), ("n_cases", int), ("n_chunks", int), ("chunk_size", int), ("units", dict))
     for key, kind in needed:
         if not isinstance(doc.get(key), kind):
@@ -294,10 +295,10 @@ def _recovered(out: Path, study: Study) -> dict[int, dict]:
             meta, parquet = _chunk_metadata(data)
             if meta is None:
                 raise ConfigError(f"{out} holds Parquet files that this smoothride did not write "
-                                  f"({path.name}); use another --out folder")
+                                  f"({path.name}); use another out folder", parameter="out")
             if meta.get("study") != study.digest:
                 raise ConfigError(f"{out} holds the results of another study ({path.name}: hash "
-                                  f"{str(meta.get('study'))[:12]}); use another --out folder")
+                                  f"{str(meta.get('study'))[:12]}); use another out folder", parameter="out")
             frame = parquet.read().to_pandas()
             ok = (meta.get("chunk") == index and meta.get("cases") == [int(cases[0]), int(cases[-1]) + 1]
                   and list(frame.columns) == names and len(frame) == len(cases)
@@ -329,7 +330,7 @@ def _refuse_other_study(out: Path, old: dict, study: Study) -> None:
     else:
         why = "they were computed with other kernel sources"
     raise ConfigError(f"{out} holds the results of another study (hash {old['hash'][:12]}): {why}; "
-                      f"use another --out folder")
+                      f"use another out folder", parameter="out")
 
 
 def prepare(study: Study, out: Path) -> list[int]:

@@ -5,7 +5,7 @@ nine values of natural frequencies were considered and a best value was chosen f
 combination.  These best values ... were related to the parameters of the system by various
 polynomials" (Speckhart 1966).
 
-The study file ``data/thesis_design_study.toml`` (shipped with the package) samples the eight
+The study file ``thesis_design_study.toml`` (shipped beside this module) samples the eight
 parameters m1, m2, k, Kt, A, Ac, Cv, Cb by Sobol ([sample], 669 rows) and crosses every row
 with the valve frequencies of [vary] (20, 40, ..., 180 rad/s).  The study spec
 (:mod:`smoothride.studies.spec`) does not accept [sample] and [vary] together yet, so this
@@ -27,7 +27,7 @@ Two optima per combination:
   the best of nine.
 
 ``smoothride thesis-study --out DIR`` runs the study (this module), its analysis
-(:mod:`smoothride.studies.thesis_analysis`: the refits of :mod:`smoothride.studies.regression`,
+(:mod:`smoothride.thesis.analysis`: the refits of :mod:`smoothride.studies.regression`,
 the jerk penalty of eq. 2.14 and the Sobol indices of :mod:`smoothride.studies.sobol`), and
 writes ``results.parquet``, ``report.json`` and ``fitted_law.json``.
 """
@@ -79,7 +79,7 @@ def study_text() -> str:
     str
         The TOML of the study.
     """
-    return (resources.files("smoothride.studies") / "data" / STUDY_FILE).read_text(encoding="utf-8")
+    return (resources.files("smoothride.thesis") / STUDY_FILE).read_text(encoding="utf-8")
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ better ones (:data:`CANDIDATES`) by k-fold cross-validation (:mod:`smoothride.st
 a law's jerk penalty is the peak jerk [m/s^3] at its omega_n over that at the optimum [-];
 :func:`analyse` recommends the refit of lowest CV error as a
 :class:`smoothride.design.laws.FittedCoefficients`; :func:`run_and_write` runs the study
-(:mod:`smoothride.studies.thesis_study`), analyses it and writes ``results.parquet``,
+(:mod:`smoothride.thesis.study`), analyses it and writes ``results.parquet``,
 ``report.json`` and ``fitted_law.json``.
 """
 
@@ -36,7 +36,7 @@ from smoothride.studies.regression import (
     selecting,
 )
 from smoothride.studies.sobol import SobolIndices, sobol_indices
-from smoothride.studies.thesis_study import (
+from smoothride.thesis.study import (
     SYMBOLS,
     ThesisStudy,
     continuous_optimum,
@@ -308,7 +308,8 @@ def check_sobol_base(sobol_base: int) -> int:
         ``sobol_base``.
     """
     if sobol_base < 0 or sobol_base & (sobol_base - 1):
-        raise ParameterError(f"--sobol = {sobol_base}: the base sample must be 0 or a power of 2 (e.g. 1024)")
+        raise ParameterError(f"sobol_base = {sobol_base}: the base sample must be 0 or a power of 2 (e.g. 1024)",
+                             parameter="sobol_base")
     return sobol_base
 
 

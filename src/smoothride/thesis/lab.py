@@ -25,7 +25,7 @@ from smoothride.design.equations import DesignRangeWarning
 from smoothride.design.procedure import design_valve
 from smoothride.roads import Ramp
 from smoothride.simulation import simulate
-from smoothride.thesis_data import RAMP_TESTS, VISCOSITY_REYN, RampRow
+from smoothride.thesis.data import RAMP_TESTS, VISCOSITY_REYN, RampRow
 from smoothride.units import INCH, quantity
 from smoothride.vehicles import QuarterCar
 
@@ -58,7 +58,7 @@ def conventional_damper(holes: int, oil: str) -> OrificeDamper:
     holes : int
         Orifice holes of the piston: 24 (Table 1) or 18 (Table 2).
     oil : str
-        The oil, a key of :data:`~smoothride.thesis_data.VISCOSITY_REYN`.
+        The oil, a key of :data:`~smoothride.thesis.data.VISCOSITY_REYN`.
 
     Returns
     -------
@@ -107,7 +107,7 @@ def lab_valve_design(holes: int, oil: str):
     holes : int
         Orifice holes of the piston: 24 or 18.
     oil : str
-        The oil, a key of :data:`~smoothride.thesis_data.VISCOSITY_REYN`.
+        The oil, a key of :data:`~smoothride.thesis.data.VISCOSITY_REYN`.
 
     Returns
     -------
@@ -129,7 +129,7 @@ def inertial_damper(holes: int, oil: str) -> InertialValveDamper:
     holes : int
         Orifice holes of the piston: 24 or 18.
     oil : str
-        The oil, a key of :data:`~smoothride.thesis_data.VISCOSITY_REYN`.
+        The oil, a key of :data:`~smoothride.thesis.data.VISCOSITY_REYN`.
 
     Returns
     -------

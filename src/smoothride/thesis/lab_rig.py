@@ -2,7 +2,7 @@
 
 One valve for every inertial-valve run (the rig had one valve; the holes and the oil changed
 between runs): its mass, damping ratio, flow coefficient and full-open area are as
-:func:`smoothride.lab.inertial_damper` assumes them (the medium car's valve mass, zeta = 0.25,
+:func:`smoothride.thesis.lab.inertial_damper` assumes them (the medium car's valve mass, zeta = 0.25,
 the text's f_v, Av_max = 0.196 in^2 as printed, a weight-balanced preload); its natural
 frequency and travel (and, if asked, its preload) are fitted to the measured overshoot, peak
 |acceleration| and peak |jerk| of some inertial rows, and the others are predicted.
@@ -14,13 +14,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from smoothride import lab
 from smoothride.dampers import InertialValveDamper
 from smoothride.identify.fitting import Identification, fit
 from smoothride.identify.parameters import with_parameters
 from smoothride.identify.records import Run
 from smoothride.identify.runs import runs_problem
-from smoothride.thesis_data import RAMP_TESTS
+from smoothride.thesis import lab
+from smoothride.thesis.data import RAMP_TESTS
 from smoothride.units import INCH, quantity
 
 #: the summary values fitted, as Tables 1-2 give them (peaks: the larger of max and |min|)
@@ -30,7 +30,7 @@ VALVE_PARAMETERS = ("valve.natural_frequency", "valve.max_opening")
 #: the search box [SI]: 10-150 rad/s; a travel of 0.5 mm to 4 in (the design procedure's)
 VALVE_BOUNDS = {"valve.natural_frequency": (10.0, 150.0), "valve.max_opening": (0.0005, 0.1016),
                 "valve.preload_force": (0.0, 2.0)}
-#: simulated time of each predicted run, as :func:`smoothride.lab.simulate_row` [s]
+#: simulated time of each predicted run, as :func:`smoothride.thesis.lab.simulate_row` [s]
 DURATION = 1.5
 #: and of each fitted run [s]: the first overshoot (the body's period is about 0.6 s) comes within it
 FIT_DURATION = 1.0
@@ -53,7 +53,7 @@ def inertial_rows(table: int | None = None) -> tuple:
 
 
 def base_car(row):
-    """The rig with ``row``'s holes and oil and the starting valve (the one :mod:`smoothride.lab` designs
+    """The rig with ``row``'s holes and oil and the starting valve (the one :mod:`smoothride.thesis.lab` designs
     for 18 holes and SAE 10W; only its natural frequency and travel are fitted).
 
     Parameters
@@ -104,7 +104,7 @@ class LabValve:
         The inertial rows fitted, and those only predicted.
     results : list of RowResult
         Every row of Tables 1-2 simulated, the inertial rows with the identified valve
-        (:class:`smoothride.lab.RowResult`, inch-pound-second).
+        (:class:`smoothride.thesis.lab.RowResult`, inch-pound-second).
     valve : Valve
         The identified valve, SI.
     """
@@ -116,7 +116,7 @@ class LabValve:
     valve: object
 
     def agreement(self, rows) -> dict:
-        """Median and worst error per column of ``rows``' results (:func:`smoothride.lab.agreement`).
+        """Median and worst error per column of ``rows``' results (:func:`smoothride.thesis.lab.agreement`).
 
         Parameters
         ----------

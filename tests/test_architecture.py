@@ -80,7 +80,8 @@ FLOORS = (
                 "smoothride.signals", "smoothride.figures")),
     # what a car is made of, each record checking its own values
     ("models and dampers", ("smoothride.dampers", "smoothride.vehicles", "smoothride.roads",
-                            "smoothride.validation", "smoothride.plausibility", "smoothride.schemas")),
+                            "smoothride.validation", "smoothride.plausibility", "smoothride.schemas",
+                            "smoothride.weighting")),
     # the solvers and the response they return
     ("solvers", ("smoothride.solvers", "smoothride.response")),
     # the thesis's design equations, sizing, closed form, procedure and laws (pure functions)

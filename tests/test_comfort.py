@@ -14,8 +14,8 @@ from scipy import integrate
 
 import smoothride.comfort
 from smoothride.comfort import cams, indices, iso2631, jerk, jerk_meter
-from smoothride.comfort.iso2631 import WD, WK
 from smoothride.errors import ParameterError
+from smoothride.weighting import WD, WK
 from tests.conftest import INCH
 
 DATA = Path(__file__).parent / "data"

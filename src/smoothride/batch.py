@@ -54,6 +54,7 @@ from smoothride.units import (
 from smoothride.vehicles import (
     QuarterCar,
 )
+from smoothride.weighting import WK
 
 #: cases packed and run at a time by :func:`run_columns` (its working memory: ~0.6 kB a case)
 CHUNK_CASES = 20_000
@@ -389,7 +390,8 @@ def run_fields(car: QuarterCar, road, duration: float, *, vehicle: dict | None =
                     metrics=metrics)
 
 
-def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics=None) -> dict[str, np.ndarray]:
+def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics=None,
+             measure_from: float = 0.0) -> dict[str, np.ndarray]:
     """Summary metrics of packed rows on the batch kernel: the columnar entry's last step.
 
     The rows are cases packed by the caller (:func:`run_fields` writes fields into one car's
@@ -410,6 +412,8 @@ def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics
         Its ``dt`` for every case; ``None``: each case's default step.
     metrics : sequence of str or None
         The :class:`~smoothride.response.Summary` fields to return; ``None``: all.
+    measure_from : float, optional
+        The ride measures' start [s] (as :func:`smoothride.simulation.simulate_batch` takes it).
 
     Returns
     -------
@@ -424,16 +428,17 @@ def run_rows(packed: PackedCases, road, duration: float, *, solver=None, metrics
         When the solver's step is too large for a case (as
         :func:`smoothride.simulation.simulate_batch` raises).
     """
-    from smoothride.simulation import _check_run
+    from smoothride.simulation import _check_measure_from, _check_run
     from smoothride.solvers.notice import announce_compiling
 
     metrics = _metric_names(metrics)
     duration = _check_run(road, duration)
+    measure_from = _check_measure_from(measure_from, duration)
     announce_compiling()
     n = packed.params.shape[0]
     if n == 0:
         return {m: np.empty(0) for m in metrics}
-    values, ran = _run_packed(packed, np.arange(n), road, duration, solver)
+    values, ran = _run_packed(packed, np.arange(n), road, duration, solver, measure_from)
     if ran.size < n:
         first = int(np.setdiff1d(np.arange(n), ran)[0])
         raise StepTooLargeError(f"time step dt = {solver.dt:g} s is too large for case {first} ({n - ran.size} "
@@ -450,7 +455,7 @@ def _metric_names(metrics) -> tuple[str, ...]:
     return metrics
 
 
-def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, solver):
+def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, solver, measure_from: float = 0.0):
     """The summary columns of the packed ``rows`` whose step is stable, and those rows; raises
     where :func:`smoothride.simulation.simulate_batch` would."""
     from smoothride.kernel.batch import integrate_batch
@@ -460,7 +465,8 @@ def _run_packed(packed: PackedCases, rows: np.ndarray, road, duration: float, so
     if not rows.size:
         return {}, rows
     s0 = np.tile(rest_state(), (rows.size, 1))
-    met = integrate_batch(s0, packed.params[rows], packed.road_times, packed.road_heights, 0.0, dts, n_steps)
+    met = integrate_batch(s0, packed.params[rows], packed.road_times, packed.road_heights, 0.0, dts, n_steps,
+                          WK.step_filters(dts), measure_from)
     return _summary_columns(met, road, packed.valve_travel[rows]), rows
 
 
@@ -543,11 +549,11 @@ def run_columns_together(jobs, *, valve_travel: str = "needed", design_step: flo
         announce_compiling()
         try:
             with np.errstate(over="raise"):  # an overflow is an error, as in run_columns
+                dts = np.concatenate([d for _, _, d, _ in together])
                 met = integrate_batch(np.tile(rest_state(), (sum(p.params.shape[0] for _, p, _, _ in together), 1)),
                                       np.vstack([p.params for _, p, _, _ in together]), together[0][1].road_times,
-                                      together[0][1].road_heights, 0.0,
-                                      np.concatenate([d for _, _, d, _ in together]),
-                                      np.concatenate([n for _, _, _, n in together]))
+                                      together[0][1].road_heights, 0.0, dts,
+                                      np.concatenate([n for _, _, _, n in together]), WK.step_filters(dts))
                 first = 0
                 for j, packed, _, _ in together:
                     n = packed.params.shape[0]

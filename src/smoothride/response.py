@@ -19,6 +19,7 @@ import numpy as np
 
 from smoothride.kernel import layout as L
 from smoothride.signals import SIGNAL_UNITS, vehicle_signal_unit
+from smoothride.weighting import WK
 
 
 @dataclass(frozen=True)
@@ -42,7 +43,7 @@ class Summary:
         Largest magnitude of the body's acceleration [m/s^2] and jerk [m/s^3]: every command uses
         ``peak_*`` for these unsigned peaks and ``max_*`` / ``min_*`` for the signed extremes.
     rms_acceleration, rms_jerk : float
-        Root mean square over the samples [m/s^2], [m/s^3].
+        Root mean square over the measured samples [m/s^2], [m/s^3].
     peak_suspension_travel : float
         max |y - x| [m].
     peak_dynamic_tire_force : float
@@ -53,9 +54,37 @@ class Summary:
         Largest opening of the (upward) valve [m]; NaN without a valve.
     max_valve_opening_fraction : float
         The same over r_max [-].
+    weighted_rms : float
+        ISO 2631-1's a_w: r.m.s. of the Wk-weighted body acceleration over the measured samples
+        (eq. 1) [m/s^2].
+    vibration_dose_value : float
+        VDV = (sum a_w^4 dt)^(1/4) over the measured samples (clause 6.3.2) [m/s^1.75].
+    maximum_transient_vibration_value : float
+        MTVV: the largest running r.m.s. of a_w over 1 s windows inside the measured samples
+        (clause 6.3.1, linear integration); NaN where they span less than a window [m/s^2].
+    crest_factor : float
+        max |a_w| / a_w over the measured samples (clause 6.2) [-].
+    rms_dynamic_tire_load : float
+        R.m.s. of the tire force less the static load over the measured samples [N].
+    peak_dynamic_tire_load : float
+        Its largest magnitude over the measured samples [N].
+    liftoff_fraction : float
+        The share of the measured samples with the total tire force at or below zero [-].
+    rms_travel, peak_travel : float
+        R.m.s. and largest magnitude of the suspension travel y - x over the measured samples [m].
+    jerk_jump : float
+        The largest change of body jerk from one sample to the next into a measured sample: where
+        the damper's force rate jumps (a semi-active switch, a valve on its stop) this is the jump;
+        on a smooth response it is of the order of the step times the jerk's rate [m/s^3].
     liftoff : bool
         Whether the total tire force reached zero: the wheel left the road (with
         ``tire_can_lift``) or would have (a tire that can pull went into tension).
+
+    Notes
+    -----
+    The measured samples are all of a run's unless the run was measured from a later time
+    (``measure_from``, a settling time skipped); the extremes and their times, the overshoot,
+    the peak travel and tire force, the energy and the valve's opening are of the whole run.
     """
 
     overshoot_percent: float
@@ -76,6 +105,16 @@ class Summary:
     damper_energy: float
     max_valve_opening: float
     max_valve_opening_fraction: float
+    weighted_rms: float
+    vibration_dose_value: float
+    maximum_transient_vibration_value: float
+    crest_factor: float
+    rms_dynamic_tire_load: float
+    peak_dynamic_tire_load: float
+    liftoff_fraction: float
+    rms_travel: float
+    peak_travel: float
+    jerk_jump: float
     liftoff: bool
 
     UNITS: ClassVar[dict[str, str]] = {
@@ -97,6 +136,16 @@ class Summary:
         "damper_energy": "J",
         "max_valve_opening": "m",
         "max_valve_opening_fraction": "",
+        "weighted_rms": "m/s^2",
+        "vibration_dose_value": "m/s^1.75",
+        "maximum_transient_vibration_value": "m/s^2",
+        "crest_factor": "",
+        "rms_dynamic_tire_load": "N",
+        "peak_dynamic_tire_load": "N",
+        "liftoff_fraction": "",
+        "rms_travel": "m",
+        "peak_travel": "m",
+        "jerk_jump": "m/s^3",
         "liftoff": "",
     }
 
@@ -190,8 +239,10 @@ class Summary:
             col["overshoot_percent"] = np.full(len(met), math.nan)
         col["peak_acceleration"] = np.maximum(np.abs(col["max_acceleration"]), np.abs(col["min_acceleration"]))
         col["peak_jerk"] = np.maximum(np.abs(col["max_jerk"]), np.abs(col["min_jerk"]))
-        col["rms_acceleration"] = np.sqrt(met[:, L.M_SUM_ACC2] / n)
-        col["rms_jerk"] = np.sqrt(met[:, L.M_SUM_JERK2] / n)
+        with np.errstate(divide="ignore", invalid="ignore"):  # no measured sample: NaN
+            col["rms_acceleration"] = np.sqrt(met[:, L.M_SUM_ACC2] / n)
+            col["rms_jerk"] = np.sqrt(met[:, L.M_SUM_JERK2] / n)
+            col.update(_ride_columns(met, n))
         travel = np.asarray(valve_travel, dtype=float)
         has_valve = np.isfinite(travel) & (travel != 0.0)
         col["max_valve_opening"] = np.where(has_valve, met[:, L.M_MAX_R1], math.nan)
@@ -209,6 +260,26 @@ class Summary:
             Every field, in the units of ``UNITS``.
         """
         return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def _ride_columns(met: np.ndarray, n: np.ndarray) -> dict[str, np.ndarray]:
+    """The ride measures of metric rows ``met`` over their ``n`` measured samples (ISO 2631-1's
+    a_w, VDV, MTVV and crest factor; tire load; travel), in ``Summary.UNITS``' units."""
+    aw = np.sqrt(met[:, L.M_SUM_AW2] / n)
+    window = met[:, L.M_RUN_BLOCK] * met[:, L.M_RUN_BLOCKS]
+    run_max = met[:, L.M_RUN_MAX]
+    return {
+        "weighted_rms": aw,
+        "vibration_dose_value": (met[:, L.M_SUM_AW4] * met[:, L.M_DT]) ** 0.25,
+        "maximum_transient_vibration_value": np.where(np.isfinite(run_max), np.sqrt(run_max / window), math.nan),
+        "crest_factor": met[:, L.M_MAX_AW] / aw,
+        "rms_dynamic_tire_load": np.sqrt(met[:, L.M_SUM_DYN_TIRE2] / n),
+        "peak_dynamic_tire_load": np.where(n > 0, met[:, L.M_PEAK_DYN_TIRE], math.nan),
+        "liftoff_fraction": met[:, L.M_N_LIFTOFF] / n,
+        "rms_travel": np.sqrt(met[:, L.M_SUM_TRAVEL2] / n),
+        "peak_travel": np.where(n > 0, met[:, L.M_PEAK_TRAVEL], math.nan),
+        "jerk_jump": np.where(n > 0, met[:, L.M_JERK_JUMP], math.nan),
+    }
 
 
 #: the Summary fields that are metric columns as they stand (``kernel.layout.M_*``)
@@ -427,7 +498,8 @@ def _concept_signals(states, p) -> dict:
     return {}
 
 
-def build_response(times, states, modes, p, rt, rz, label: str, info: dict, final_road_height: float) -> Response:
+def build_response(times, states, modes, p, rt, rz, label: str, info: dict, final_road_height: float,
+                   measure_from: float = 0.0, sample_interval: float | None = None) -> Response:
     """Turn recorded kernel states into a :class:`Response` (outputs from the same kernel).
 
     Parameters
@@ -447,6 +519,12 @@ def build_response(times, states, modes, p, rt, rz, label: str, info: dict, fina
         What ran it (solver, step), kept in the response.
     final_road_height : float
         The road's final height, the overshoot's reference [m].
+    measure_from : float, optional
+        The ride measures' start [s] (a settling time skipped); default 0.
+    sample_interval : float or None, optional
+        The samples' interval [s], at which the ride measures weight the body acceleration (the
+        step, for RK4's uniform samples, so that a run's measures equal the batch kernel's to the
+        bit); None: their median interval (an adaptive solver's samples give an approximation).
 
     Returns
     -------
@@ -481,7 +559,11 @@ def build_response(times, states, modes, p, rt, rz, label: str, info: dict, fina
     if p[L.P_VALVE2 + L.V_ON] > 0.0:
         signals["down_valve_opening"] = states[:, L.S_R2]
     signals.update(_concept_signals(states, p))
-    met = metrics_of(times, states, modes, p, rt, rz, concepts_of(p))
+    if sample_interval is not None:
+        dt = float(sample_interval)
+    else:
+        dt = float(np.median(np.diff(times))) if times.size > 1 else 1.0
+    met = metrics_of(times, states, modes, p, rt, rz, WK.step_filter(dt), dt, measure_from, concepts_of(p))
     summary = Summary.from_metrics(met, final_road_height, travel)
     return Response(time=times, signals=signals, summary_data=summary, label=label, info=info)
 

@@ -231,7 +231,8 @@ def simulate_many(cars: dict[str, QuarterCar], road, duration: float, solver: RK
     return out
 
 
-def simulate_batch(cars, road, duration: float, solver: RK4 | None = None) -> list[Summary]:
+def simulate_batch(cars, road, duration: float, solver: RK4 | None = None, *,
+                   measure_from: float = 0.0) -> list[Summary]:
     """Summaries of many cars on one road, integrated in parallel by the batch kernel.
 
     Equivalent, case for case, to ``simulate(car, road, duration, solver).summary()`` with
@@ -247,6 +248,9 @@ def simulate_batch(cars, road, duration: float, solver: RK4 | None = None) -> li
         Simulated time [s].
     solver : RK4 or None
         Its ``dt`` for every case; ``None``: each case's default step (as ``RK4()``).
+    measure_from : float, optional
+        The ride measures' start [s]: the samples before it (a settling time, a road's fade-in)
+        are left out of a_w, VDV, MTVV, the r.m.s. values and the windowed peaks; default 0.
 
     Returns
     -------
@@ -255,13 +259,23 @@ def simulate_batch(cars, road, duration: float, solver: RK4 | None = None) -> li
     """
     cars = list(cars)
     duration = _check_run(road, duration)
+    measure_from = _check_measure_from(measure_from, duration)
     for car in cars:
         _check_car(car)
     announce_compiling()
-    met = fixed_step.run_batch(cars, road, duration, solver)
+    met = fixed_step.run_batch(cars, road, duration, solver, measure_from)
     with cyclic_gc_paused():
         travel = np.array([valve_travel(car) for car in cars], dtype=float)  # None -> NaN
         return Summary.many_from_metrics(met, road.final_height, travel)
+
+
+def _check_measure_from(measure_from: float, duration: float) -> float:
+    """``measure_from`` [s] as a float, refused unless 0 <= it < ``duration`` [s]."""
+    value = float(measure_from)
+    if not (math.isfinite(value) and 0.0 <= value < duration):
+        raise ParameterError(f"measure_from = {measure_from!r} s must be >= 0 s and below the duration, "
+                             f"{duration:g} s")
+    return value
 
 
 def valve_travel(car: QuarterCar) -> float | None:

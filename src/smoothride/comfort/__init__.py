@@ -59,10 +59,7 @@ from smoothride.comfort.indices import (
     sperling_ride_index,
 )
 from smoothride.comfort.iso2631 import (
-    WD,
-    WK,
     VibrationEvaluation,
-    Weighting,
     additional_methods_needed,
     comfort_reactions,
     crest_factor,
@@ -96,6 +93,7 @@ from smoothride.comfort.jerk_meter import (
     slider_crank_peak_jerk,
     slider_crank_position,
 )
+from smoothride.weighting import WD, WK, Weighting
 
 __all__ = [
     "RECOMMENDED_JERK_METER", "THESIS_JERK_METER", "WD", "WK",

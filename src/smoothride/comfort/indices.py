@@ -27,9 +27,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from smoothride.comfort._checks import positive_array
-from smoothride.comfort.iso2631 import WK, weighting_magnitude
+from smoothride.comfort.iso2631 import weighting_magnitude
 from smoothride.errors import ParameterError
 from smoothride.units import INCH
+from smoothride.weighting import WK
 
 #: Janeway's bands: (lowest cps, highest cps, exponent x, comfort limit of a f^x [in cps^x]).
 JANEWAY_BANDS = ((1.0, 6.0, 3, 2.0), (6.0, 20.0, 2, 1.0 / 3.0), (20.0, 60.0, 1, 1.0 / 60.0))

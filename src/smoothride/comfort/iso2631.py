@@ -25,6 +25,7 @@ from scipy import signal
 
 from smoothride.errors import ParameterError
 from smoothride.validation import in_range, positive
+from smoothride.weighting import WK, Weighting
 
 # Clause 6.3 thresholds above which the basic (r.m.s.) method may underestimate the effect.
 #: Crest factor above which the basic method is not sufficient (clause 6.2) [-]
@@ -41,55 +42,6 @@ FILTER_RATE = 4000.0
 #: Lowest accepted sampling rate [Hz]: 2.5 x f2 (the 100 Hz band limit), see weight_acceleration.
 MIN_SAMPLING_RATE = 250.0
 
-
-@dataclass(frozen=True)
-class Weighting:
-    """Parameters of an ISO 2631-1 frequency weighting (Annex A).
-
-    Attributes
-    ----------
-    name : str
-        The standard's symbol, e.g. ``"Wk"``.
-    f1, f2 : float
-        Band-limiting high-pass and low-pass corner frequencies [Hz] (Butterworth, Q = 1/sqrt 2).
-    f3, f4, q4 : float
-        Acceleration-velocity transition: zero at f3 [Hz], pole pair at f4 [Hz] with Q4 [-].
-    f5, q5, f6, q6 : float or None
-        Upward step: zero pair at f5 [Hz] (Q5), pole pair at f6 [Hz] (Q6); None where the
-        weighting has no upward step (Wd).
-    """
-
-    name: str
-    f1: float
-    f2: float
-    f3: float
-    f4: float
-    q4: float
-    f5: float | None = None
-    q5: float | None = None
-    f6: float | None = None
-    q6: float | None = None
-
-    def __post_init__(self) -> None:
-        for field_name in ("f1", "f2", "f3", "f4", "q4"):
-            unit = "Hz" if field_name.startswith("f") else "-"
-            positive(f"{self.name}.{field_name}", getattr(self, field_name), unit)
-        step = (self.f5, self.q5, self.f6, self.q6)
-        if any(v is None for v in step) and not all(v is None for v in step):
-            raise ParameterError(f"{self.name}: give all of f5, q5, f6, q6 for an upward step, or none")
-        if self.f1 >= self.f2:
-            raise ParameterError(f"{self.name}.f1 = {self.f1:g} Hz must be below f2 = {self.f2:g} Hz")
-
-    @property
-    def has_upward_step(self) -> bool:
-        """Whether the weighting has the upward step H_s (f5, f6 given: Wk has, Wd has not)."""
-        return self.f5 is not None
-
-
-#: Vertical (z) weighting for seated, standing and recumbent persons (Annex A, "Wk").
-WK = Weighting("Wk", f1=0.4, f2=100.0, f3=12.5, f4=12.5, q4=0.63, f5=2.37, q5=0.91, f6=3.35, q6=0.91)
-#: Horizontal (x, y) weighting (Annex A, "Wd").
-WD = Weighting("Wd", f1=0.4, f2=100.0, f3=2.0, f4=2.0, q4=0.63)
 
 #: ISO 2631-1 Annex C, "likely reactions" to the vibration total value [m/s^2]: (label, lower,
 #: upper); the bands overlap as in the standard.

@@ -310,7 +310,7 @@ def sine_steady_state(car: QuarterCar, amplitude: float, angular_frequency: floa
                       f"numbers are those of cycle {done}", NotConvergedWarning, stacklevel=2)
     times, states, modes, out = records
     response = build_response(times, states, modes, p, rt, rz, label=f"sine {w:g} rad/s, cycle {done}",
-                              info={"solver": "rk4", "dt": dt}, final_road_height=0.0)
+                              info={"solver": "rk4", "dt": dt}, final_road_height=0.0, sample_interval=dt)
     return _measure(car, d, w, response, out, measures[-1], done, converged, change, remaining, dt)
 
 

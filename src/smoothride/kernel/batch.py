@@ -17,6 +17,7 @@ from smoothride.kernel.compiler import BLOCK, HOT, LANE, batch_lanes, njit
 from smoothride.kernel.events import has_event, initial_modes
 from smoothride.kernel.layout import (
     DAMPER_ORIFICE,
+    N_FILTER,
     N_METRICS,
     N_OUTPUTS,
     N_PARAMS,
@@ -35,13 +36,14 @@ from smoothride.kernel.layout import (
     ROAD_BUMP,
     ROAD_RAMP,
     ROAD_STEP,
+    RUN_RING,
     S_R2,
     S_VR2,
     S_VX,
     S_VY,
     V_ON,
 )
-from smoothride.kernel.metrics import metrics_init, metrics_update
+from smoothride.kernel.metrics import metrics_init, metrics_update, running_update
 from smoothride.kernel.model import evaluate, evaluate_at
 from smoothride.kernel.orifice import friction_shape
 from smoothride.kernel.rk4 import event_step
@@ -75,7 +77,8 @@ _W_EV = _W_FR + 1  # 1.0 where the step has a valve event (redone by event_step)
 _W_MET = _W_EV + 1  # metrics
 _W_P = _W_MET + N_METRICS  # parameters
 _W_MODE = _W_P + N_PARAMS  # valve modes (as floats)
-_W_ROWS = _W_MODE + N_VALVES
+_W_F = _W_MODE + N_VALVES  # the weighting filter (kernel.layout.F_*)
+_W_ROWS = _W_F + N_FILTER
 # Parameters and modes live in the same array as the states so that the compiler sees one
 # base pointer with constant row distances: no run-time alias checks, which LLVM does not
 # emit for loops of so few iterations.
@@ -222,17 +225,23 @@ def _concept_step(w, rt, rz, frictional, piecewise, road_kind):
 
 
 @njit(**HOT)
-def _lane_sample(w, l, t):
+def _lane_sample(w, l, t, ring):
     """Add the current state of lane ``l`` (time ``t``) to its metrics."""
-    metrics_update(w, _W_MET * LANES + l, LANES, t, w, _W_S * LANES + l, w, _W_O * LANES + l, w, _W_P * LANES + l)
+    metrics_update(w, _W_MET * LANES + l, LANES, t, w, _W_S * LANES + l, w, _W_O * LANES + l, w, _W_P * LANES + l,
+                   w, _W_F * LANES + l)
+    running_update(w, _W_MET * LANES + l, LANES, ring, l * RUN_RING)
 
 
 @njit(**HOT)
-def _lane_metrics(w):
-    """Add the end of the step just taken by every lane to its metrics."""
+def _lane_metrics(w, ring):
+    """Add the end of the step just taken by every lane to its metrics (the running r.m.s.'s
+    blocks closed in a loop of their own, so that the first vectorises)."""
     for l in range(LANES):
         t = w[_W_T * LANES + l] + w[_W_H * LANES + l]
-        metrics_update(w, _W_MET * LANES + l, LANES, t, w, _W_S * LANES + l, w, _W_O * LANES + l, w, _W_P * LANES + l)
+        metrics_update(w, _W_MET * LANES + l, LANES, t, w, _W_S * LANES + l, w, _W_O * LANES + l, w, _W_P * LANES + l,
+                   w, _W_F * LANES + l)
+    for l in range(LANES):
+        running_update(w, _W_MET * LANES + l, LANES, ring, l * RUN_RING)
 
 
 @njit(**HOT)
@@ -269,7 +278,7 @@ def _lane_put(w, l, s, k1, m, o):
 
 
 @njit(**BLOCK)
-def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extras, concepts):
+def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters, two_valves, extras, concepts):
     """Integrate up to LANES cases side by side; their metrics go to ``met[cases]``.
 
     Every step of every case is computed as :func:`~smoothride.kernel.rk4.integrate` computes
@@ -285,6 +294,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
     """
     n_real = cases.shape[0]
     w = np.zeros(_W_ROWS * LANES)
+    ring = np.zeros(LANES * RUN_RING)
     n = s0.shape[1]
     s, out = np.empty(n), np.empty(n)
     k1, k2, k3, k4 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
@@ -313,8 +323,10 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
             m[j] = m0[j]
         evaluate(t0, s, m, p, rt, rz, k1, o, concepts)
         _lane_put(w, l, s, k1, m, o)
-        metrics_init(w, _W_MET * LANES + l, LANES)
-        _lane_sample(w, l, t0)
+        for k in range(N_FILTER):
+            w[(_W_F + k) * LANES + l] = filters[c, k]
+        metrics_init(w, _W_MET * LANES + l, LANES, dt[c], start)
+        _lane_sample(w, l, t0, ring)
         w[_W_H * LANES + l] = dt[c]
     if n_real <= SCALAR_CASES:  # so few cases: every step of each in the loop below
         common = 0
@@ -343,7 +355,7 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
                     event_step(w[_W_T * LANES + l], s, m, dt[c], params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds,
                                True, concepts)
                     _lane_put(w, l, s, k1, m, o)
-        _lane_metrics(w)
+        _lane_metrics(w, ring)
     for l in range(n_real):
         c = cases[l]
         h = dt[c]
@@ -355,66 +367,69 @@ def _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, two_valves, extr
                 t = t0 + (step - 1) * h
                 event_step(t, s, m, h, params[c], rt, rz, out, k1, k2, k3, k4, tmp, o, ds, False, concepts)
                 _lane_put(w, l, s, k1, m, o)
-                _lane_sample(w, l, t + h)
+                _lane_sample(w, l, t + h, ring)
         for i in range(N_METRICS):
             met[c, i] = w[(_W_MET + i) * LANES + l]
 
 
 @njit(cache=True, error_model="numpy")
-def _plain_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+def _plain_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters):
     """:func:`_run_block` of orifice and one-valve dampers (no down valve, no extras)."""
-    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, False, False, None)
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters, False, False, None)
 
 
 @njit(cache=True, error_model="numpy")
-def _extras_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+def _extras_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters):
     """:func:`_run_block` of orifice and one-valve dampers with blow-off, friction or lift-off."""
-    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, False, True, None)
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters, False, True, None)
 
 
 @njit(cache=True, error_model="numpy")
-def _two_valves_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+def _two_valves_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters):
     """:func:`_run_block` of valve dampers with a down valve."""
-    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, True, True, None)
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters, True, True, None)
 
 
 @njit(cache=True, error_model="numpy")
-def _concept_block(cases, s0, params, rt, rz, t0, dt, n_steps, met):
+def _concept_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters):
     """:func:`_run_block` of damper concepts (every part, each lane's damper read)."""
-    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, True, True, True)
+    _run_block(cases, s0, params, rt, rz, t0, dt, n_steps, met, start, filters, True, True, True)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _plain_batch(order, s0, params, rt, rz, t0, dt, n_steps, met):
+def _plain_batch(order, s0, params, rt, rz, t0, dt, n_steps, met, start, filters):
     """The cases ``order`` (sorted by step count) in blocks of :func:`_plain_block`, on all cores."""
     n_cases = order.shape[0]
     for b in prange((n_cases + LANES - 1) // LANES):
-        _plain_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met)
+        _plain_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met,
+                     start, filters)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _extras_batch(order, s0, params, rt, rz, t0, dt, n_steps, met):
+def _extras_batch(order, s0, params, rt, rz, t0, dt, n_steps, met, start, filters):
     """The cases ``order`` (sorted by step count) in blocks of :func:`_extras_block`, on all cores."""
     n_cases = order.shape[0]
     for b in prange((n_cases + LANES - 1) // LANES):
-        _extras_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met)
+        _extras_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met,
+                      start, filters)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _two_valves_batch(order, s0, params, rt, rz, t0, dt, n_steps, met):
+def _two_valves_batch(order, s0, params, rt, rz, t0, dt, n_steps, met, start, filters):
     """The cases ``order`` (sorted by step count) in blocks of :func:`_two_valves_block`, on all cores."""
     n_cases = order.shape[0]
     for b in prange((n_cases + LANES - 1) // LANES):
         _two_valves_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps,
-                          met)
+                          met, start, filters)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _concept_batch(order, s0, params, rt, rz, t0, dt, n_steps, met):
+def _concept_batch(order, s0, params, rt, rz, t0, dt, n_steps, met, start, filters):
     """The cases ``order`` (sorted by step count) in blocks of :func:`_concept_block`, on all cores."""
     n_cases = order.shape[0]
     for b in prange((n_cases + LANES - 1) // LANES):
-        _concept_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met)
+        _concept_block(order[b * LANES : min((b + 1) * LANES, n_cases)], s0, params, rt, rz, t0, dt, n_steps, met,
+                       start, filters)
 
 
 #: the batch kernel's variants: each compiled (and cached) the first time a batch holds a case
@@ -447,11 +462,12 @@ def variants(params):
     return np.where(concept, 3, np.where(two_valves, 2, np.where(extras, 1, 0)))
 
 
-def integrate_batch(s0, params, rt, rz, t0, dt, n_steps):
+def integrate_batch(s0, params, rt, rz, t0, dt, n_steps, filters, start=0.0):
     """Integrate many cases in parallel and return their metrics, shape ``(n_cases, N_METRICS)``.
 
     ``s0`` is ``(n_cases, N_STATES)``, ``params`` ``(n_cases, N_PARAMS)``; ``dt`` and
-    ``n_steps`` are per case.  Every step of every case is a metric sample.  Cases are sorted
+    ``n_steps`` are per case.  Every step of every case is a metric sample; the ride measures
+    count those at or after ``start``.  Cases are sorted
     by their step count and run in blocks of ``LANES`` (see :func:`_run_block`), each variant
     (:func:`variants`) in a kernel of its own, compiled (and cached) the first time a batch
     holds a case of it: a sweep of one-valve dampers never compiles the down valve's, the
@@ -475,6 +491,11 @@ def integrate_batch(s0, params, rt, rz, t0, dt, n_steps):
         Step size of each case [s].
     n_steps : ndarray of int
         Number of steps of each case.
+    filters : ndarray
+        Each case's comfort weighting discretised at its step (``kernel.layout.F_*``,
+        :meth:`smoothride.weighting.Weighting.step_filter`) [-, s, s^2], shape ``(n_cases, N_FILTER)``.
+    start : float, optional
+        The ride measures' start [s] (a settling time skipped); default 0.
 
     Returns
     -------
@@ -483,11 +504,13 @@ def integrate_batch(s0, params, rt, rz, t0, dt, n_steps):
         N_METRICS)``.
     """
     n_steps = np.asarray(n_steps, dtype=np.int64)
+    filters = np.ascontiguousarray(filters, dtype=np.float64)
+    start = float(start)
     met = np.empty((s0.shape[0], N_METRICS))
     variant = variants(params)
     for v, kernel in enumerate(_KERNELS):
         cases = np.flatnonzero(variant == v)
         if cases.size:
             order = cases[np.argsort(n_steps[cases], kind="mergesort")]
-            kernel(order, s0, params, rt, rz, t0, dt, n_steps, met)
+            kernel(order, s0, params, rt, rz, t0, dt, n_steps, met, start, filters)
     return met

@@ -132,16 +132,56 @@ M_MAX_JERK = 5
 M_T_MAX_JERK = 6
 M_MIN_JERK = 7
 M_T_MIN_JERK = 8
-M_SUM_ACC2 = 9  # sum of squared body acceleration over the samples
+M_SUM_ACC2 = 9  # sum of squared body acceleration over the measured samples
 M_SUM_JERK2 = 10
 M_MAX_TRAVEL = 11  # max |y - x| [m]
 M_MAX_DYN_TIRE = 12  # max |tire force - static load| [N]
 M_ENERGY = 13  # energy dissipated by the damper [J]
 M_MAX_R1 = 14  # largest opening of valve 1 [m]
 M_LIFTOFF = 15  # 1.0 if the tire force reached zero
-M_N_SAMPLES = 16
+M_N_SAMPLES = 16  # samples measured (those at or after the measurement's start)
 M_MIN_TIRE = 17  # smallest total tire force [N]
 M_FINAL_ROAD = 18
 M_MAX_R2 = 19
 M_MIN_X = 20  # minimum body displacement [m]
-N_METRICS = 21
+# the ride measures, over the measured samples (t >= the measurement's start, M_START): ISO 2631-1's
+# Wk-weighted body acceleration a_w (its filter's sections and states below), tyre load and travel
+M_START = 21  # the measurement's start [s]
+M_DT = 22  # the sample interval [s]
+M_SUM_AW2 = 23  # sum of a_w^2 [m^2/s^4]
+M_SUM_AW4 = 24  # sum of a_w^4 [m^4/s^8]
+M_MAX_AW = 25  # max |a_w| [m/s^2]
+M_SUM_DYN_TIRE2 = 26  # sum of (tire force - static load)^2 [N^2]
+M_PEAK_DYN_TIRE = 27  # max |tire force - static load| [N]
+M_N_LIFTOFF = 28  # samples with the total tire force <= 0
+M_SUM_TRAVEL2 = 29  # sum of (y - x)^2 [m^2]
+M_PEAK_TRAVEL = 30  # max |y - x| [m]
+# the running r.m.s. of a_w (ISO 2631-1 clause 6.3.1, linear, tau = RUNNING_TIME): the squares of
+# a_w are summed in blocks of M_RUN_BLOCK samples, a ring of M_RUN_BLOCKS blocks (a window) kept
+# beside the metrics (kernel.metrics.running_update)
+M_RUN_BLOCK = 31  # samples per block
+M_RUN_BLOCKS = 32  # blocks per window
+M_RUN_PART = 33  # sum of a_w^2 over the block being filled
+M_RUN_FILL = 34  # samples in that block
+M_RUN_POS = 35  # ring position of the next block
+M_RUN_DONE = 36  # blocks completed
+M_RUN_SUM = 37  # sum of a_w^2 over the last window's blocks
+M_RUN_MAX = 38  # its largest value over full windows
+M_N_ALL = 39  # samples so far (measured or not)
+M_PREV_ACC = 40  # the body acceleration at the previous sample [m/s^2]
+M_PREV_JERK = 41  # the body jerk there [m/s^3]
+M_JERK_JUMP = 42  # the largest change of body jerk from one sample to the next, into a measured sample [m/s^3]
+M_WK_STATE = 43  # the weighting filter's WK_STATES states (kernel.metrics.weighted)
+WK_STATES = 8  # four second-order sections
+N_METRICS = M_WK_STATE + WK_STATES
+
+# --- the weighting filter of a case (its exact discretisation at the case's step) ----------------
+F_PHI = 0  # state transition over a step, WK_STATES x WK_STATES, row by row
+F_GAMMA = F_PHI + WK_STATES * WK_STATES  # input matrix, WK_STATES x 4, row by row: the step's start
+# and end accelerations and jerks (a0, a0', a1, a1'), whose cubic Hermite interpolant is its input
+F_C = F_GAMMA + WK_STATES * 4  # output row: a_w = C z
+N_FILTER = F_C + WK_STATES
+#: ISO 2631-1's running r.m.s. integration time tau [s] (clause 6.3.1: 1 s)
+RUNNING_TIME = 1.0
+#: the most blocks a running window is kept in (a window of more samples sums them in blocks)
+RUN_RING = 4096

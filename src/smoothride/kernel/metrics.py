@@ -1,21 +1,45 @@
 """Ride metrics of a run, updated sample by sample so that the batch kernel keeps no history:
 peaks of the body's displacement, acceleration and jerk (eq. 2.9) with their times, sums of
-squares (for RMS values), suspension travel, tire force, damper energy and valve openings.
+squares (for RMS values), suspension travel, tire force, damper energy and valve openings; and
+the ride measures of ISO 2631-1 on the body acceleration weighted by Wk as the run goes.
 
-The columns are :mod:`smoothride.kernel.layout`'s ``M_*``; :func:`metrics_update` is the one
-update of both the batch kernel and :func:`metrics_of` (a recorded single run).
+The columns are :mod:`smoothride.kernel.layout`'s ``M_*``; :func:`metrics_init`,
+:func:`metrics_update` and :func:`running_update` are the one update of both the batch kernel and
+:func:`metrics_of` (a recorded single run).
+
+The weighting.  ISO 2631-1 Annex A's analog H(s) (four second-order sections, eight states;
+:meth:`smoothride.weighting.Weighting.state_space`) is discretised exactly over each case's step
+(:meth:`~smoothride.weighting.Weighting.step_filter`): its states advance by the filter's exact
+response to the cubic Hermite interpolant of the body acceleration between two samples, from the
+acceleration and the analytic jerk (eq. 2.9) at both.  Why that rather than integrating the filter
+with the model's RK4: the weighted acceleration is a linear filter of an output of the step, so
+its exact discretisation costs one small matrix product a step, adds nothing to the event steps,
+and its gain is Annex A's to within 1e-5 up to 100 Hz at the steps the models take (a bilinear
+transform at the same rate errs by 0.3 % at 80 Hz).
+
+The measured samples are those at or after the measurement's start (a settling time skipped);
+the filter runs from the run's start, so its transient has passed too.  The running r.m.s.
+(clause 6.3.1, linear integration over tau = 1 s) keeps the squares of a_w in blocks of B samples
+on a ring of K blocks (B = 1, exact, for windows of up to :data:`~smoothride.kernel.layout.RUN_RING`
+samples; beyond, B samples a block and windows of K B ~ tau fs samples that start on a block).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from smoothride.kernel.compiler import HOT, LANE, njit
+from smoothride.kernel.compiler import BLOCK, HOT, LANE, njit
 from smoothride.kernel.layout import (
+    F_C,
+    F_GAMMA,
+    F_PHI,
+    M_DT,
     M_ENERGY,
     M_FINAL_ROAD,
+    M_JERK_JUMP,
     M_LIFTOFF,
     M_MAX_ACC,
+    M_MAX_AW,
     M_MAX_DYN_TIRE,
     M_MAX_JERK,
     M_MAX_R1,
@@ -26,13 +50,33 @@ from smoothride.kernel.layout import (
     M_MIN_JERK,
     M_MIN_TIRE,
     M_MIN_X,
+    M_N_ALL,
+    M_N_LIFTOFF,
     M_N_SAMPLES,
+    M_PEAK_DYN_TIRE,
+    M_PEAK_TRAVEL,
+    M_PREV_ACC,
+    M_PREV_JERK,
+    M_RUN_BLOCK,
+    M_RUN_BLOCKS,
+    M_RUN_DONE,
+    M_RUN_FILL,
+    M_RUN_MAX,
+    M_RUN_PART,
+    M_RUN_POS,
+    M_RUN_SUM,
+    M_START,
     M_SUM_ACC2,
+    M_SUM_AW2,
+    M_SUM_AW4,
+    M_SUM_DYN_TIRE2,
     M_SUM_JERK2,
+    M_SUM_TRAVEL2,
     M_T_MAX_ACC,
     M_T_MAX_JERK,
     M_T_MIN_ACC,
     M_T_MIN_JERK,
+    M_WK_STATE,
     N_METRICS,
     N_OUTPUTS,
     O_ACC_BODY,
@@ -42,6 +86,8 @@ from smoothride.kernel.layout import (
     P_G,
     P_M1,
     P_M2,
+    RUN_RING,
+    RUNNING_TIME,
     S_E,
     S_R1,
     S_X,
@@ -51,7 +97,7 @@ from smoothride.kernel.model import evaluate
 
 
 @njit(**HOT)
-def metrics_init(met, mi, n):
+def metrics_init(met, mi, n, dt, start):
     """Reset the metrics ``met`` (read at ``mi + k * n``) before the first sample.
 
     Parameters
@@ -64,9 +110,20 @@ def metrics_init(met, mi, n):
     n : int
         Stride between the entries of one case in every array passed (1 for a single case, ``LANES`` in the
         batch kernel).
+    dt : float
+        The case's sample interval [s].
+    start : float
+        The measurement's start: samples before it are not measured [s].
     """
     for i in range(N_METRICS):
         met[mi + i * n] = 0.0
+    met[mi + M_DT * n] = dt
+    met[mi + M_START * n] = start
+    window = max(1, round(RUNNING_TIME / dt))
+    block = (window + RUN_RING - 1) // RUN_RING
+    met[mi + M_RUN_BLOCK * n] = block
+    met[mi + M_RUN_BLOCKS * n] = max(1, round(window / block))
+    met[mi + M_RUN_MAX * n] = -np.inf
     met[mi + M_MAX_X * n] = -np.inf
     met[mi + M_MAX_ACC * n] = -np.inf
     met[mi + M_MIN_ACC * n] = np.inf
@@ -77,13 +134,14 @@ def metrics_init(met, mi, n):
 
 
 @njit(**LANE)
-def metrics_update(met, mi, n, t, s, si, o, oi, p, pi):
+def metrics_update(met, mi, n, t, s, si, o, oi, p, pi, f, fi):
     """Add the sample at time ``t`` (state ``s``, outputs ``o``) to the metrics ``met``.
 
     Arrays are read at ``offset + k * n`` as in :func:`~smoothride.kernel.model.evaluate_at`.
     Written branch-free, every old value loaded before the selects, so that the batch kernel's
     loop over lanes vectorises (a select between a new value and a value loaded in one branch
-    would become a conditional store).
+    would become a conditional store).  The running r.m.s.'s blocks are closed by
+    :func:`running_update`, called after it.
 
     Parameters
     ----------
@@ -112,6 +170,10 @@ def metrics_update(met, mi, n, t, s, si, o, oi, p, pi):
         at ``p[pi + k * n]``.
     pi : int
         Offset of the case's entry 0 in ``p``.
+    f : ndarray
+        The case's weighting filter (``F_*``) [-, s, s^2]; entry ``k`` at ``f[fi + k * n]``.
+    fi : int
+        Offset of the case's filter in ``f``.
     """
     acc = o[oi + O_ACC_BODY * n]
     jerk = o[oi + O_JERK * n]
@@ -136,22 +198,149 @@ def metrics_update(met, mi, n, t, s, si, o, oi, p, pi):
     down = jerk < min_jerk
     met[mi + M_T_MIN_JERK * n] = t if down else t_min_jerk
     met[mi + M_MIN_JERK * n] = jerk if down else min_jerk
-    met[mi + M_SUM_ACC2 * n] += acc * acc
-    met[mi + M_SUM_JERK2 * n] += jerk * jerk
-    met[mi + M_MAX_TRAVEL * n] = max(met[mi + M_MAX_TRAVEL * n], abs(s[si + S_Y * n] - x))
+    travel = s[si + S_Y * n] - x
+    met[mi + M_MAX_TRAVEL * n] = max(met[mi + M_MAX_TRAVEL * n], abs(travel))
     static_load = (p[pi + P_M1 * n] + p[pi + P_M2 * n]) * p[pi + P_G * n]
-    met[mi + M_MAX_DYN_TIRE * n] = max(met[mi + M_MAX_DYN_TIRE * n], abs(tire - static_load))
+    dynamic = tire - static_load
+    met[mi + M_MAX_DYN_TIRE * n] = max(met[mi + M_MAX_DYN_TIRE * n], abs(dynamic))
     met[mi + M_MIN_TIRE * n] = min(met[mi + M_MIN_TIRE * n], tire)
     met[mi + M_LIFTOFF * n] = 1.0 if tire <= 0.0 else liftoff
     met[mi + M_ENERGY * n] = s[si + S_E * n]
     met[mi + M_MAX_R1 * n] = max(met[mi + M_MAX_R1 * n], s[si + S_R1 * n])
     met[mi + M_MAX_R2 * n] = max(met[mi + M_MAX_R2 * n], s[si + (S_R1 + 2) * n])
-    met[mi + M_N_SAMPLES * n] += 1.0
     met[mi + M_FINAL_ROAD * n] = o[oi + O_ROAD * n]
+    jump = 0.0 if met[mi + M_N_ALL * n] == 0.0 else abs(jerk - met[mi + M_PREV_JERK * n])
+    aw = weighted(met, mi, n, acc, jerk, f, fi)
+    # the measured samples: every sum below adds zero before the measurement's start
+    on = 1.0 if t >= met[mi + M_START * n] else 0.0
+    aw2 = aw * aw
+    met[mi + M_N_SAMPLES * n] += on
+    met[mi + M_SUM_ACC2 * n] += on * (acc * acc)
+    met[mi + M_SUM_JERK2 * n] += on * (jerk * jerk)
+    met[mi + M_SUM_AW2 * n] += on * aw2
+    met[mi + M_SUM_AW4 * n] += on * (aw2 * aw2)
+    met[mi + M_MAX_AW * n] = max(met[mi + M_MAX_AW * n], on * abs(aw))
+    met[mi + M_SUM_DYN_TIRE2 * n] += on * (dynamic * dynamic)
+    met[mi + M_PEAK_DYN_TIRE * n] = max(met[mi + M_PEAK_DYN_TIRE * n], on * abs(dynamic))
+    met[mi + M_N_LIFTOFF * n] += on if tire <= 0.0 else 0.0
+    met[mi + M_SUM_TRAVEL2 * n] += on * (travel * travel)
+    met[mi + M_PEAK_TRAVEL * n] = max(met[mi + M_PEAK_TRAVEL * n], on * abs(travel))
+    met[mi + M_JERK_JUMP * n] = max(met[mi + M_JERK_JUMP * n], on * jump)
+    met[mi + M_RUN_PART * n] += on * aw2
+    met[mi + M_RUN_FILL * n] += on
+
+
+@njit(**BLOCK)
+def _dot8(f, q, n, z):
+    """sum_k f[q + k n] z[k] over the eight entries of ``z``."""
+    return (f[q] * z[0] + f[q + n] * z[1] + f[q + 2 * n] * z[2] + f[q + 3 * n] * z[3]
+            + f[q + 4 * n] * z[4] + f[q + 5 * n] * z[5] + f[q + 6 * n] * z[6] + f[q + 7 * n] * z[7])
+
+
+@njit(**BLOCK)
+def _filter_row(f, g, q, n, u, z):
+    """One new state of the weighting filter: row ``q`` of its transition (``F_PHI``) times the
+    states ``z`` plus row ``g`` of its input matrix (``F_GAMMA``) times the step's ends ``u``."""
+    return f[g] * u[0] + f[g + n] * u[1] + f[g + 2 * n] * u[2] + f[g + 3 * n] * u[3] + _dot8(f, q, n, z)
+
+
+@njit(**HOT)
+def weighted(met, mi, n, acc, jerk, f, fi):
+    """The weighted acceleration a_w at this sample: the filter's states advanced over the step
+    from the previous sample (their exact response to the cubic Hermite interpolant of the
+    acceleration between the two), then a_w = C z.  At a run's first sample the states are at rest.
+
+    Parameters
+    ----------
+    met : ndarray
+        The metrics, whose ``M_WK_STATE`` states and previous sample are read and written [SI];
+        entry ``k`` at ``met[mi + k * n]``.
+    mi : int
+        Offset of the case's metrics in ``met``.
+    n : int
+        Stride between the entries of one case.
+    acc : float
+        The body acceleration at the sample [m/s^2].
+    jerk : float
+        The body jerk there [m/s^3].
+    f : ndarray
+        The case's weighting filter (``F_*``) [-, s, s^2]; entry ``k`` at ``f[fi + k * n]``.
+    fi : int
+        Offset of the case's filter in ``f``.
+
+    Returns
+    -------
+    aw : float
+        a_w at the sample [m/s^2].
+    """
+    moves = 0.0 if met[mi + M_N_ALL * n] == 0.0 else 1.0  # a run's first sample: at rest
+    a0, j0 = met[mi + M_PREV_ACC * n], met[mi + M_PREV_JERK * n]
+    # the states, loaded before any is written and written out one by one (no array is made, and the
+    # lanes' loop vectorises)
+    z0, z1 = met[mi + M_WK_STATE * n], met[mi + (M_WK_STATE + 1) * n]
+    z2, z3 = met[mi + (M_WK_STATE + 2) * n], met[mi + (M_WK_STATE + 3) * n]
+    z4, z5 = met[mi + (M_WK_STATE + 4) * n], met[mi + (M_WK_STATE + 5) * n]
+    z6, z7 = met[mi + (M_WK_STATE + 6) * n], met[mi + (M_WK_STATE + 7) * n]
+    u = (a0, j0, acc, jerk)
+    z = (z0, z1, z2, z3, z4, z5, z6, z7)
+    y0 = moves * _filter_row(f, fi + (F_GAMMA + 0) * n, fi + (F_PHI + 0) * n, n, u, z)
+    y1 = moves * _filter_row(f, fi + (F_GAMMA + 4) * n, fi + (F_PHI + 8) * n, n, u, z)
+    y2 = moves * _filter_row(f, fi + (F_GAMMA + 8) * n, fi + (F_PHI + 16) * n, n, u, z)
+    y3 = moves * _filter_row(f, fi + (F_GAMMA + 12) * n, fi + (F_PHI + 24) * n, n, u, z)
+    y4 = moves * _filter_row(f, fi + (F_GAMMA + 16) * n, fi + (F_PHI + 32) * n, n, u, z)
+    y5 = moves * _filter_row(f, fi + (F_GAMMA + 20) * n, fi + (F_PHI + 40) * n, n, u, z)
+    y6 = moves * _filter_row(f, fi + (F_GAMMA + 24) * n, fi + (F_PHI + 48) * n, n, u, z)
+    y7 = moves * _filter_row(f, fi + (F_GAMMA + 28) * n, fi + (F_PHI + 56) * n, n, u, z)
+    ys = (y0, y1, y2, y3, y4, y5, y6, y7)
+    for r in range(8):
+        met[mi + (M_WK_STATE + r) * n] = ys[r]
+    c = fi + F_C * n
+    aw = _dot8(f, c, n, ys)
+    met[mi + M_PREV_ACC * n] = acc
+    met[mi + M_PREV_JERK * n] = jerk
+    met[mi + M_N_ALL * n] += 1.0
+    return aw
+
+
+@njit(**HOT)
+def running_update(met, mi, n, ring, ri):
+    """Close the running r.m.s.'s block once it holds its samples: it enters the ring, the oldest
+    leaves the window's sum, and a full window's sum is compared with the largest so far.
+
+    Parameters
+    ----------
+    met : ndarray
+        The metrics (``M_RUN_*`` read and written) [SI, entry by entry as
+        smoothride.kernel.layout lists them]; entry ``k`` at ``met[mi + k * n]``.
+    mi : int
+        Offset of the case's metrics in ``met``.
+    n : int
+        Stride between the entries of one case.
+    ring : ndarray
+        The case's blocks of a_w^2 at ``ring[ri : ri + RUN_RING]`` [m^2/s^4].
+    ri : int
+        Offset of the case's ring in ``ring``.
+    """
+    if met[mi + M_RUN_FILL * n] < met[mi + M_RUN_BLOCK * n]:
+        return
+    pos = int(met[mi + M_RUN_POS * n])
+    part = met[mi + M_RUN_PART * n]
+    total = met[mi + M_RUN_SUM * n] + part - ring[ri + pos]
+    ring[ri + pos] = part
+    blocks = met[mi + M_RUN_BLOCKS * n]
+    pos += 1
+    met[mi + M_RUN_POS * n] = 0.0 if pos >= blocks else float(pos)
+    done = met[mi + M_RUN_DONE * n] + 1.0
+    met[mi + M_RUN_DONE * n] = done
+    met[mi + M_RUN_SUM * n] = total
+    if done >= blocks:
+        met[mi + M_RUN_MAX * n] = max(met[mi + M_RUN_MAX * n], total)
+    met[mi + M_RUN_PART * n] = 0.0
+    met[mi + M_RUN_FILL * n] = 0.0
 
 
 @njit(cache=True, error_model="numpy")
-def metrics_of(times, states, modes, p, rt, rz, concepts=True):
+def metrics_of(times, states, modes, p, rt, rz, filt, dt, start, concepts=True):
     """The metrics (``M_*``) of a recorded run, by the same update the batch kernel uses.
 
     Parameters
@@ -170,6 +359,13 @@ def metrics_of(times, states, modes, p, rt, rz, concepts=True):
         Sample times of a sampled road [s] (not read for the other roads).
     rz : ndarray
         Road heights at ``rt`` [m].
+    filt : ndarray
+        The weighting filter discretised at the samples' interval (``F_*``,
+        :meth:`smoothride.weighting.Weighting.step_filter`) [-, s, s^2], shape ``(N_FILTER,)``.
+    dt : float
+        The samples' interval [s].
+    start : float
+        The measurement's start [s].
     concepts : True or None, optional
         None compiles the damper concepts' code out (numba prunes a branch on an argument that is
         None before typing): every damper is then an orifice or inertial-valve damper.  Default True.
@@ -180,10 +376,12 @@ def metrics_of(times, states, modes, p, rt, rz, concepts=True):
         The metrics [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(N_METRICS,)``.
     """
     met = np.empty(N_METRICS)
-    metrics_init(met, 0, 1)
+    metrics_init(met, 0, 1, dt, start)
+    ring = np.zeros(RUN_RING)
     ds = np.empty(states.shape[1])
     o = np.empty(N_OUTPUTS)
     for i in range(times.shape[0]):
         evaluate(times[i], states[i], modes[i], p, rt, rz, ds, o, concepts)
-        metrics_update(met, 0, 1, times[i], states[i], 0, o, 0, p, 0)
+        metrics_update(met, 0, 1, times[i], states[i], 0, o, 0, p, 0, filt, 0)
+        running_update(met, 0, 1, ring, 0)
     return met

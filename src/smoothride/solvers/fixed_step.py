@@ -12,6 +12,7 @@ from smoothride.solvers.base import Solver
 from smoothride.solvers.packing import initial_state, pack, pack_many, rest_state
 from smoothride.solvers.steps import step_count, step_counts
 from smoothride.validation import positive
+from smoothride.weighting import WK
 
 
 @dataclass(frozen=True)
@@ -115,7 +116,7 @@ class RK4(Solver):
         dt = self.step_for(car)
         result = run(car, road, duration, dt, self.record_every, initial)
         return build_response(*result, label=label, info={"solver": "rk4", "dt": dt},
-                              final_road_height=road.final_height)
+                              final_road_height=road.final_height, sample_interval=dt * self.record_every)
 
     def run_vehicle(self, vehicle, road, duration: float, *, label: str = "", speed=None, right_road=None):
         """Drive a rigid-body ``vehicle`` over ``road`` (see :func:`smoothride.solvers.rigid_body.run`).
@@ -195,7 +196,7 @@ def run(car, road, duration: float, dt: float, record_every: int = 1,
     return times, states, valve_modes, p, rt, rz
 
 
-def run_batch(cars, road, duration: float, solver: RK4 | None = None) -> np.ndarray:
+def run_batch(cars, road, duration: float, solver: RK4 | None = None, measure_from: float = 0.0) -> np.ndarray:
     """Metrics (``kernel.quarter_car.M_*`` columns) of many cars on one road, in parallel.
 
     Each case uses its own step (``solver.dt`` or its own default) and runs on all cores;
@@ -211,6 +212,8 @@ def run_batch(cars, road, duration: float, solver: RK4 | None = None) -> np.ndar
         Simulated time [s].
     solver : RK4 or None
         Its ``dt`` for every case; ``None``: each case's default step.
+    measure_from : float, optional
+        The ride measures' start [s] (a settling time skipped); default 0.
 
     Returns
     -------
@@ -228,7 +231,7 @@ def run_batch(cars, road, duration: float, solver: RK4 | None = None) -> np.ndar
     dts = solver.steps_for(cars, params)
     n_steps = step_counts(duration, dts)
     s0 = np.tile(rest_state(), (len(cars), 1))
-    return integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps)
+    return integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps, WK.step_filters(dts), measure_from)
 
 
 def _check_finite(states: np.ndarray, times: np.ndarray, car) -> None:

@@ -21,7 +21,15 @@ import time
 
 import numpy as np
 
-from smoothride.benchmark.tuning import finite_or_inf, non_dominated, screen, sobol_points, sweep_cars
+from smoothride.benchmark.tuning import (
+    finite_or_inf,
+    non_dominated,
+    objectives_of,
+    screen,
+    seed_statistics,
+    sobol_points,
+    sweep_cars,
+)
 from smoothride.errors import ParameterError
 
 
@@ -97,7 +105,7 @@ def nsga2_screen(car, concept, road_case, travel_limit: float, population: int =
             _, cars = sweep_cars(car, concept, x)
             if len(cars) != len(x):
                 raise ParameterError(f"{concept.name}: a point of NSGA-II made no valid damper")
-            proxy = screen(cars, road_case)
+            proxy = _objectives(cars, road_case)
             seen.append(proxy)
             out["F"] = finite_or_inf(proxy[:, :2])
             out["G"] = finite_or_inf(proxy[:, 2:3] - travel_limit)
@@ -131,7 +139,7 @@ def sweep_screen(car, concept, road_case, travel_limit: float, exponent: int,
     Returns
     -------
     objectives : ndarray
-        Feasible points' r.m.s. acceleration [m/s^2] and peak tyre load ratio [-].
+        Feasible points' a_w [m/s^2] and r.m.s. tyre load ratio [-].
     evaluations : int
         Cases simulated.
     seconds : float
@@ -139,9 +147,14 @@ def sweep_screen(car, concept, road_case, travel_limit: float, exponent: int,
     """
     t0 = time.perf_counter()
     _, cars = sweep_cars(car, concept, sobol_points(len(concept.parameters), exponent, seed))
-    proxy = screen(cars, road_case)
+    proxy = _objectives(cars, road_case)
     seconds = time.perf_counter() - t0
     return proxy[proxy[:, 2] <= travel_limit, :2], len(cars), seconds
+
+
+def _objectives(cars, road_case):
+    """a_w, r.m.s. tyre load ratio and peak travel of ``cars``, means over the road's seeds."""
+    return objectives_of(seed_statistics(screen(cars, road_case))[0], "comfort_weighted_rms")
 
 
 def optimisers() -> None:
@@ -154,9 +167,9 @@ def optimisers() -> None:
     car, _ = benchmark_car("thesis")
     road = RoadCase("iso8608:C", ISO8608Road("C"), 80 * KM_H, 4.0, (0, 1))
     limit = evaluate(car, road)[0].peak_travel
-    ref = screen([car], road)[0]
+    ref = _objectives([car], road)[0]
     concept = concept_of(car, "skyhook")
-    screen([car], road)  # compiled and warm before timing
+    _objectives([car], road)  # compiled and warm before timing
     bound = (2.0 * ref[0], 2.0 * ref[1])
     rows = []
     for name, run in (("sobol sweep, 128", lambda: sweep_screen(car, concept, road, limit, 7)),

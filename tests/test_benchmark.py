@@ -60,8 +60,8 @@ def _without_timing(d: dict) -> dict:
 
 def test_the_screen_runs_the_sweeps_cars_as_columns_as_simulate_batch_runs_them(car):
     """Each concept's cars packed once, each seed's road written into their rows: the screen's
-    proxies equal, to the bit, those of simulate_batch's summaries averaged over the seeds."""
-    from smoothride.benchmark.measures import PROXY_FIELDS, proxies_of
+    measures equal, to the bit, those of simulate_batch's summaries on each seed."""
+    from smoothride.benchmark.measures import SUMMARY_FIELDS, measures_of
     from smoothride.benchmark.tuning import screen, sobol_points, sweep_cars
     from smoothride.simulation import simulate_batch
 
@@ -69,11 +69,11 @@ def test_the_screen_runs_the_sweeps_cars_as_columns_as_simulate_batch_runs_them(
     for name in ("skyhook", "inertial_valve", "inerter_series"):
         concept = concept_of(car, name)
         _, cars = sweep_cars(car, concept, sobol_points(len(concept.parameters), 3, 0))
-        expected = np.zeros((len(cars), 3))
+        expected = []
         for seed in road_case.seeds:
             summaries = simulate_batch(cars, road_case.profile(seed), road_case.duration)
-            expected += proxies_of({f: [getattr(s, f) for s in summaries] for f in PROXY_FIELDS}, car)
-        np.testing.assert_array_equal(screen(cars, road_case), expected / 2)
+            expected.append(measures_of({f: [getattr(s, f) for s in summaries] for f in SUMMARY_FIELDS.values()}, car))
+        np.testing.assert_array_equal(screen(cars, road_case), np.array(expected))
 
 
 def test_non_dominated_keeps_exactly_the_pareto_set():

@@ -1,9 +1,10 @@
 """What the benchmark measures on a run: comfort, road holding, travel, energy, and switching jerk.
 
-Two sources, one meaning: the batch kernel's summary columns (:func:`proxies_of`: metrics only, no
-histories; the tuning sweep's screen) and a run's time histories (:func:`run_measures`: ISO 2631-1
-a_w and VDV need the Wk-filtered acceleration, the r.m.s. tyre load and travel need the samples).
-The batch kernel equals the single run to the bit, so the measures both give agree exactly.
+One source: the kernels' ride measures (ISO 2631-1 a_w and VDV of the Wk-weighted acceleration,
+the r.m.s. tyre load, travel and jerk, computed as the run goes; :class:`smoothride.response.Summary`),
+read from the batch kernel's summary columns for a whole sweep (:func:`measures_of`) or from a
+single run's summary (:func:`run_measures`).  The batch kernel equals the single run to the bit, so
+both agree exactly.
 """
 
 from __future__ import annotations
@@ -13,8 +14,6 @@ from dataclasses import asdict, dataclass
 from typing import ClassVar
 
 import numpy as np
-
-from smoothride.comfort.ride import ride_metrics
 
 
 @dataclass(frozen=True)
@@ -74,8 +73,39 @@ class Measures:
 MEASURES = tuple(Measures.UNITS)
 
 
+#: the :class:`~smoothride.response.Summary` field each measure is read from (the tyre load ratio
+#: divides the r.m.s. dynamic tyre load by the static load)
+SUMMARY_FIELDS = {
+    "comfort_weighted_rms": "weighted_rms", "vibration_dose_value": "vibration_dose_value",
+    "rms_jerk": "rms_jerk", "peak_jerk": "peak_jerk", "tire_load_ratio": "rms_dynamic_tire_load",
+    "liftoff_fraction": "liftoff_fraction", "rms_travel": "rms_travel", "peak_travel": "peak_travel",
+    "energy_dissipated": "damper_energy", "jerk_jump": "jerk_jump",
+}
+
+
+def measures_of(columns: dict, car) -> np.ndarray:
+    """The measures of each case from the batch kernel's summary columns.
+
+    Parameters
+    ----------
+    columns : dict of str to ndarray
+        Summary columns of the cases, at least the values of :data:`SUMMARY_FIELDS`
+        (:func:`smoothride.batch.run_rows`) [each in ``Summary.UNITS``].
+    car : QuarterCar
+        Any of the cars (they share the static tyre load).
+
+    Returns
+    -------
+    ndarray
+        Shape (n, len(MEASURES)), columns in :data:`MEASURES` order [their :attr:`Measures.UNITS`].
+    """
+    out = np.column_stack([np.asarray(columns[SUMMARY_FIELDS[m]], dtype=float) for m in MEASURES])
+    out[:, MEASURES.index("tire_load_ratio")] /= car.static_tire_load
+    return out
+
+
 def run_measures(response, car) -> Measures:
-    """:class:`Measures` of one quarter-car run with its time histories.
+    """:class:`Measures` of one quarter-car run, from its summary (the kernel's ride measures).
 
     Parameters
     ----------
@@ -89,16 +119,8 @@ def run_measures(response, car) -> Measures:
     Measures
         Its comfort, road holding, travel and energy.
     """
-    ride = ride_metrics(response, car.static_tire_load)
-    jerk = response["body_jerk"]
-    return Measures(
-        comfort_weighted_rms=ride.weighted_rms, vibration_dose_value=ride.vibration_dose_value,
-        rms_jerk=ride.rms_jerk, peak_jerk=ride.peak_jerk,
-        tire_load_ratio=ride.rms_dynamic_tire_load / car.static_tire_load, liftoff_fraction=ride.liftoff_fraction,
-        rms_travel=ride.rms_travel, peak_travel=ride.peak_travel,
-        energy_dissipated=float(response["damper_energy"][-1]),
-        jerk_jump=float(np.max(np.abs(np.diff(jerk)))) if jerk.size > 1 else 0.0,
-    )
+    columns = {field: np.array([value]) for field, value in response.summary().as_dict().items()}
+    return Measures(*map(float, measures_of(columns, car)[0]))
 
 
 def mean_and_spread(runs: list[Measures]) -> tuple[Measures, Measures]:
@@ -118,38 +140,6 @@ def mean_and_spread(runs: list[Measures]) -> tuple[Measures, Measures]:
     mean = table.mean(axis=0)
     spread = table.std(axis=0, ddof=1) if len(runs) > 1 else np.zeros(len(MEASURES))
     return Measures(*map(float, mean)), Measures(*map(float, spread))
-
-
-#: the batch kernel's screening proxies, per case: comfort, road holding, travel
-PROXIES = ("rms_acceleration", "peak_tire_load_ratio", "peak_travel")
-
-
-#: the batch kernel's summary fields the proxies come from (:func:`proxies_of`)
-PROXY_FIELDS = ("rms_acceleration", "peak_dynamic_tire_force", "peak_suspension_travel")
-
-
-def proxies_of(columns: dict, car) -> np.ndarray:
-    """The batch kernel's screening measures of each case: r.m.s. body acceleration [m/s^2] (a_w's
-    unweighted cousin), peak dynamic tyre load over the static load [-] (the batch kernel keeps no
-    r.m.s. tyre load) and peak travel [m].
-
-    Parameters
-    ----------
-    columns : dict of str to ndarray
-        Summary columns of the cases, at least :data:`PROXY_FIELDS` [m/s^2, N, m]
-        (:func:`smoothride.batch.run_rows`).
-    car : QuarterCar
-        Any of the cars (they share the static tyre load).
-
-    Returns
-    -------
-    ndarray
-        Shape (n, 3), columns :data:`PROXIES` [m/s^2, -, m].
-    """
-    load = car.static_tire_load
-    return np.column_stack([np.asarray(columns["rms_acceleration"], dtype=float),
-                            np.asarray(columns["peak_dynamic_tire_force"], dtype=float) / load,
-                            np.asarray(columns["peak_suspension_travel"], dtype=float)])
 
 
 def finite_or_inf(values: np.ndarray) -> np.ndarray:

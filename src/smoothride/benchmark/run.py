@@ -22,7 +22,6 @@ from smoothride.benchmark.tuning import (
     TuningJob,
     TuningSettings,
     evaluate,
-    screen,
     tune_concept,
     with_lift,
 )
@@ -209,14 +208,14 @@ def run_benchmark(car: QuarterCar, settings: BenchmarkSettings, car_name: str = 
     -------
     dict
         ``car``, ``settings``, ``reference`` (per road), ``concepts`` (name, type, tuned_parameters),
-        ``fronts``, ``candidates`` (every point simulated with histories), ``matched``,
+        ``fronts``, ``candidates`` (every point kept), ``matched``,
         ``switching_jerk``, ``verdict``, ``units``, ``timing``.
     """
     say = progress or (lambda line: None)
     t0 = time.perf_counter()
     reference = {rc.key: evaluate(car, rc) for rc in settings.roads}
     limits = tuple(settings.tuning.travel_limit_ratio * reference[rc.key][0].peak_travel for rc in settings.roads)
-    tire_loads = tuple(float(screen([car], rc)[0, 1]) for rc in settings.roads)
+    tire_loads = tuple(reference[rc.key][0].tire_load_ratio for rc in settings.roads)
     say(f"reference damper on {len(settings.roads)} road cases in {time.perf_counter() - t0:.1f} s")
     jobs = [TuningJob(car, name, settings.roads, limits, settings.tuning, tire_loads) for name in CONCEPT_NAMES]
     t1 = time.perf_counter()

@@ -1,18 +1,18 @@
-"""Each concept tuned on its own parameters: a quasi-random sweep, screened on the batch kernel, and
-the Pareto front of the screened points from their time histories.
+"""Each concept tuned on its own parameters: a quasi-random sweep measured on the batch kernel (the
+true measures, no histories), and the Pareto front of the points kept.
 
 One tuning job per concept (:func:`tune_concept`, a plain function of a picklable
 :class:`TuningJob`, so an executor can send it anywhere):
 
 1. a scrambled Sobol sample of the concept's parameter box (:mod:`scipy.stats.qmc`), log-scaled;
 2. every point on every road and seed in one batch-kernel call each, the points packed once
-   (:func:`screen`), screened by r.m.s. acceleration, peak tyre load and peak travel
-   (:func:`~smoothride.benchmark.measures.proxies_of`);
-3. on each road, the non-dominated layers of the points within the travel limit, up to
-   ``candidates`` of them, simulated again with their histories on every seed
-   (:func:`~smoothride.benchmark.measures.run_measures`: a_w, VDV, r.m.s. tyre load);
-4. the front: the candidates within the travel limit that no other candidate beats on both the
-   road's comfort measure and the r.m.s. tyre load (:func:`non_dominated`).
+   (:func:`screen`), with the true measures the kernel computes as it runs (ISO 2631-1 a_w and
+   VDV, r.m.s. tyre load, travel; :func:`~smoothride.benchmark.measures.measures_of`), their mean
+   and spread over the road's seeds;
+3. on each road, up to ``candidates`` of the points (the non-dominated layers within the travel
+   limit and the best-riding within both limits, :func:`candidates_of`) kept as the road's points;
+4. the front: the points within the travel limit that no other point beats on both the road's
+   comfort measure and the r.m.s. tyre load (:func:`non_dominated`).
 
 The sweep rather than NSGA-II: one sample serves the fronts of every road and speed at once, and
 the batch kernel runs a whole sample in one call (``bench/bench_benchmark.py --optimisers`` and
@@ -29,12 +29,11 @@ import numpy as np
 
 from smoothride.benchmark.concepts import benchmark_concepts
 from smoothride.benchmark.measures import (
-    PROXY_FIELDS,
+    MEASURES,
+    SUMMARY_FIELDS,
     Measures,
     finite_or_inf,
-    mean_and_spread,
-    proxies_of,
-    run_measures,
+    measures_of,
 )
 from smoothride.benchmark.roads import RoadCase
 from smoothride.errors import ParameterError
@@ -130,7 +129,7 @@ class TuningSettings:
     base_exponent, max_exponent : int
         A concept of d parameters gets 2**min(max_exponent, base_exponent + d - 1) sweep points.
     candidates : int
-        Points per road simulated again with their histories (the front is chosen among them).
+        Points kept per road (the front is chosen among them).
     travel_limit_ratio : float
         The travel limit on a road, as a multiple of the reference damper's peak travel there [-].
     sobol_seed : int
@@ -192,7 +191,7 @@ class Point:
 
 @dataclass(frozen=True)
 class RoadTuning:
-    """A concept's tuning on one road: the candidates simulated with histories, and its front.
+    """A concept's tuning on one road: the points kept, and its front.
 
     Attributes
     ----------
@@ -239,8 +238,8 @@ class TuningJob:
     settings : TuningSettings
         Sweep size, candidates, seed.
     reference_tire_loads : tuple of float
-        The reference damper's peak tyre load ratio on each road [-] (its batch proxy): half the
-        candidates are the best-riding points that do not exceed it (the matched table's region).
+        The reference damper's r.m.s. tyre load ratio on each road [-]: half the points kept are
+        the best-riding that do not exceed it (the matched table's region).
     """
 
     car: QuarterCar
@@ -332,12 +331,12 @@ def sweep_cars(car: QuarterCar, concept, u: np.ndarray) -> tuple[list[dict], lis
 
 
 def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
-    """The batch kernel's proxies of ``cars`` on ``road_case``, averaged over its seeds.
+    """The measures of ``cars`` on each seed of ``road_case``, from the batch kernel.
 
     The cars are packed once and each seed's road written into their rows, which then run as
     columns (:func:`smoothride.batch.run_rows`), with no car or summary object per case
-    and road: the same metrics, to the bit, as :func:`smoothride.simulation.simulate_batch` of
-    the cars.
+    and road: the same measures, to the bit, as :func:`smoothride.simulation.simulate_batch` of
+    the cars (and a single run's summary) give.
 
     Parameters
     ----------
@@ -349,7 +348,8 @@ def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
     Returns
     -------
     ndarray
-        Shape (n, 3): r.m.s. acceleration [m/s^2], peak tyre load ratio [-], peak travel [m].
+        Shape (n_seeds, n, len(MEASURES)), columns in :data:`~smoothride.benchmark.measures.MEASURES`
+        order [their units].
     """
     from smoothride.batch import PackedCases, run_rows
     from smoothride.simulation import valve_travel
@@ -357,18 +357,58 @@ def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
 
     rows = cars_params(cars)
     travel = np.array([valve_travel(c) for c in cars], dtype=float)  # None -> NaN
-    total = np.zeros((len(cars), 3))
+    fields = tuple(dict.fromkeys(SUMMARY_FIELDS.values()))
+    out = []
     for seed in road_case.seeds:
         road = road_case.profile(seed)
         road_times, road_heights = road_params(rows, road)
         values = run_rows(PackedCases(rows, road_times, road_heights, travel, np.ones(len(cars), dtype=bool)), road,
-                          road_case.duration, metrics=PROXY_FIELDS)
-        total += proxies_of(values, cars[0])
-    return total / len(road_case.seeds)
+                          road_case.duration, metrics=fields)
+        out.append(measures_of(values, cars[0]))
+    return np.array(out)
+
+
+def seed_statistics(per_seed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The mean over seeds of :func:`screen`'s measures and their spread, the sample standard
+    deviation (0 for one seed).
+
+    Parameters
+    ----------
+    per_seed : ndarray
+        Shape (n_seeds, n, len(MEASURES)) [the measures' units].
+
+    Returns
+    -------
+    mean, spread : ndarray
+        Shape (n, len(MEASURES)) [the measures' units].
+    """
+    mean = per_seed.mean(axis=0)
+    spread = per_seed.std(axis=0, ddof=1) if per_seed.shape[0] > 1 else np.zeros_like(mean)
+    return mean, spread
+
+
+def objectives_of(mean: np.ndarray, comfort: str) -> np.ndarray:
+    """The tuning's objectives of each point: the road's comfort measure, the r.m.s. tyre load
+    ratio and the peak travel (NaN, a diverged case, as +inf).
+
+    Parameters
+    ----------
+    mean : ndarray
+        Shape (n, len(MEASURES)), :func:`seed_statistics`' mean [the measures' units].
+    comfort : str
+        The road's comfort measure, ``comfort_weighted_rms`` or ``vibration_dose_value``.
+
+    Returns
+    -------
+    ndarray
+        Shape (n, 3) [m/s^2 or m/s^1.75, -, m].
+    """
+    columns = [MEASURES.index(comfort), MEASURES.index("tire_load_ratio"), MEASURES.index("peak_travel")]
+    return finite_or_inf(mean[:, columns])
 
 
 def evaluate(car: QuarterCar, road_case: RoadCase) -> tuple[Measures, Measures]:
-    """``car`` on ``road_case``, every seed with its histories: the mean and spread of the measures.
+    """``car`` on ``road_case``, every seed: the mean and spread of the measures.
 
     Parameters
     ----------
@@ -382,10 +422,8 @@ def evaluate(car: QuarterCar, road_case: RoadCase) -> tuple[Measures, Measures]:
     mean, spread : Measures
         Over the road's seeds.
     """
-    from smoothride.simulation import simulate
-
-    runs = [run_measures(simulate(car, road_case.profile(seed), road_case.duration), car) for seed in road_case.seeds]
-    return mean_and_spread(runs)
+    mean, spread = seed_statistics(screen([car], road_case))
+    return Measures(*map(float, mean[0])), Measures(*map(float, spread[0]))
 
 
 def tune_concept(job: TuningJob) -> ConceptTuning:
@@ -407,38 +445,37 @@ def tune_concept(job: TuningJob) -> ConceptTuning:
     if not cars:
         raise ParameterError(f"{job.concept}: no point of the sweep makes a valid damper for this car")
     t0 = time.perf_counter()
-    proxies = [screen(cars, rc) for rc in job.roads]
+    measured = [seed_statistics(screen(cars, rc)) for rc in job.roads]
     t1 = time.perf_counter()
     roads = []
     tire_limits = job.reference_tire_loads or (math.inf,) * len(job.roads)
-    for rc, limit, tire_limit, proxy in zip(job.roads, job.travel_limits, tire_limits, proxies):
-        chosen = candidates_of(proxy, limit, tire_limit, job.settings.candidates)
+    travel = MEASURES.index("peak_travel")
+    for rc, limit, tire_limit, (mean, spread) in zip(job.roads, job.travel_limits, tire_limits, measured):
+        objectives = objectives_of(mean, rc.comfort)
+        chosen = candidates_of(objectives, limit, tire_limit, job.settings.candidates)
         if chosen.size < job.settings.candidates:  # fill with the least travel, to show what is near
-            rest = np.setdiff1d(np.argsort(proxy[:, 2], kind="stable"), chosen, assume_unique=False)
+            rest = np.setdiff1d(np.argsort(objectives[:, 2], kind="stable"), chosen, assume_unique=False)
             chosen = np.concatenate([chosen, rest[: job.settings.candidates - chosen.size]]).astype(int)
-        points = []
-        for i in chosen:
-            mean, spread = evaluate(cars[i], rc)
-            points.append(Point(params[i], mean, spread, bool(mean.peak_travel <= limit)))
+        points = [Point(params[i], Measures(*map(float, mean[i])), Measures(*map(float, spread[i])),
+                        bool(mean[i, travel] <= limit)) for i in chosen]
         roads.append(RoadTuning(rc.key, float(limit), tuple(points), front_of(points, rc.comfort)))
-    t2 = time.perf_counter()
     return ConceptTuning(concept.name, concept.damper_type, {p.name: p.unit for p in concept.parameters},
-                         len(cars), tuple(roads), {"screen": t1 - t0, "histories": t2 - t1})
+                         len(cars), tuple(roads), {"screen": t1 - t0})
 
 
 def candidates_of(proxy: np.ndarray, travel_limit: float, tire_limit: float, count: int) -> np.ndarray:
-    """The screened points worth their histories: half from the non-dominated layers of (r.m.s.
-    acceleration, peak tyre load) within the travel limit, half the best-riding points within both the
-    travel limit and the reference's peak tyre load (where the matched table looks).
+    """The screened points a road keeps: half from the non-dominated layers of (comfort, r.m.s. tyre
+    load) within the travel limit, half the best-riding points within both the travel limit and the
+    reference's r.m.s. tyre load (where the matched table looks).
 
     Parameters
     ----------
     proxy : ndarray
-        :func:`screen`'s proxies, shape (n, 3) [m/s^2, -, m].
+        :func:`objectives_of` the points, shape (n, 3) [comfort's unit, -, m].
     travel_limit : float
         Peak travel allowed [m].
     tire_limit : float
-        The reference's peak tyre load ratio [-].
+        The reference's r.m.s. tyre load ratio [-].
     count : int
         How many to choose.
 

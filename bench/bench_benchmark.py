@@ -2,11 +2,11 @@
 
     python bench/bench_benchmark.py [--quick | --seeds N] [--workers N] [--optimisers]
 
-Reports the wall time of the reference runs, of each concept's tuning job (its batch screen and its
-history runs apart) and of the whole run, with the CPU model and core count; with ``--workers`` the
+Reports the wall time of the reference runs, of each concept's tuning job (its batch screen) and of
+the whole run, with the CPU model and core count; with ``--workers`` the
 concepts' tuning jobs go to a local Dask cluster (smoothride.parallel.Dask).  ``--optimisers``
 tunes the skyhook concept (3 parameters) on ISO 8608 C at 80 km/h (2 seeds, 4 s) both ways on the
-batch kernel's proxies (r.m.s. acceleration and peak tyre load, peak travel <= the reference's):
+batch kernel's measures (a_w and r.m.s. tyre load, peak travel <= the reference's):
 NSGA-II (pymoo, population 16, 8 generations: 128 cases, one batch call per generation and seed) and
 the Sobol sweep of 128 points (one batch call per seed); it prints the wall time and the hypervolume
 of each front (the same reference point), the number docs/benchmark.md quotes.
@@ -62,7 +62,7 @@ def hypervolume_2d(objectives, reference) -> float:
 
 def nsga2_screen(car, concept, road_case, travel_limit: float, population: int = 32,
                  generations: int = 8, seed: int = 0) -> tuple[np.ndarray, int, float]:
-    """NSGA-II (pymoo) on the batch kernel's proxies: minimise r.m.s. acceleration and peak tyre load
+    """NSGA-II (pymoo) on the batch kernel's measures: minimise a_w and the r.m.s. tyre load
     subject to peak travel <= ``travel_limit``, one batch call per generation.
 
     Parameters
@@ -85,7 +85,7 @@ def nsga2_screen(car, concept, road_case, travel_limit: float, population: int =
     Returns
     -------
     objectives : ndarray
-        Shape (n, 2) of every feasible evaluation: r.m.s. acceleration [m/s^2], peak tyre load ratio [-].
+        Shape (n, 2) of every feasible evaluation: a_w [m/s^2], r.m.s. tyre load ratio [-].
     evaluations : int
         Cases simulated.
     seconds : float
@@ -213,7 +213,7 @@ def main(argv=None) -> int:
           f"(reference {timing['reference_s']:.1f} s, tuning {timing['tuning_s']:.1f} s) on {timing['cores']} cores, "
           f"{timing['cpu']}")
     for concept, s in timing["per_concept_s"].items():
-        print(f"  {concept:22s} screen {s['screen']:7.1f} s  histories {s['histories']:7.1f} s")
+        print(f"  {concept:22s} screen {s['screen']:7.1f} s")
     return 0
 
 

@@ -82,12 +82,14 @@ def prepared(cars, road, duration: float):
     from smoothride.solvers.modes import checked_steps
     from smoothride.solvers.packing import pack_many
     from smoothride.solvers.steps import step_counts
+    from smoothride.weighting import WK
 
     params, rt, rz = pack_many(cars, road)
     dts = checked_steps(cars, None, params)
     n_steps = step_counts(duration, dts)
+    filters = WK.step_filters(dts)  # the kernels' Wk filter at each case's step
     s0 = np.zeros((len(cars), N_STATES))
-    return (lambda: integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps)), int(n_steps.sum())
+    return (lambda: integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps, filters)), int(n_steps.sum())
 
 
 def timed(run) -> float:

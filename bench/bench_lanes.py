@@ -28,6 +28,7 @@ import json, os, sys, time
 sys.path.insert(0, %(bench)r)
 import numpy as np
 import smoothride as sr
+from smoothride.weighting import WK
 from bench_quarter_car import perturbed_cars
 from smoothride.kernel.batch import LANES, integrate_batch
 from smoothride.kernel.layout import N_STATES
@@ -38,12 +39,13 @@ cars = perturbed_cars(%(n)d)
 params, rt, rz = pack_many(cars, sr.Step(0.0254))
 dts = sr.RK4().steps_for(cars, params)
 n_steps = step_counts(1.0, dts)
+filters = WK.step_filters(dts)  # the kernels' Wk filter at each case's step
 s0 = np.zeros((len(cars), N_STATES))
-integrate_batch(s0[:4], params[:4], rt, rz, 0.0, dts[:4], n_steps[:4])
+integrate_batch(s0[:4], params[:4], rt, rz, 0.0, dts[:4], n_steps[:4], filters[:4])
 best = 0.0
 for _ in range(2):
     t = time.perf_counter()
-    integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps)
+    integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps, filters)
     best = max(best, len(cars) / (time.perf_counter() - t))
 print(json.dumps({"lanes": LANES, "isa": instruction_set()[0], "rate": best}))
 """

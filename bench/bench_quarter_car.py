@@ -32,6 +32,7 @@ from smoothride.resources import cpu_model
 from smoothride.solvers.packing import pack_many
 from smoothride.solvers.steps import step_counts
 from smoothride.thesis.presets import thesis_car
+from smoothride.weighting import WK
 
 INCH = 0.0254
 
@@ -86,11 +87,12 @@ def main() -> None:
     params, rt, rz = pack_many(cars, road)
     dts = sr.RK4().steps_for(cars, params)
     n_steps = step_counts(args.duration, dts)
+    filters = WK.step_filters(dts)  # the kernels' Wk filter at each case's step
     s0 = np.zeros((args.n, N_STATES))
 
     engines = {
         "batch": (lambda: sr.simulate_batch(cars, road, args.duration), args.n),
-        "kernel": (lambda: integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps), args.n),
+        "kernel": (lambda: integrate_batch(s0, params, rt, rz, 0.0, dts, n_steps, filters), args.n),
         "single": (lambda: [sr.simulate(c, road, args.duration).summary() for c in subset], len(subset)),
         "ivp": (lambda: [sr.simulate(c, road, args.duration, ivp).summary() for c in subset], len(subset)),
     }

@@ -66,6 +66,7 @@ def kernel_calls(s):
     from smoothride.solvers.packing import rest_state
     from smoothride.solvers.steps import step_counts
     from smoothride.studies.cases import base_car, road
+    from smoothride.weighting import WK
 
     car, the_road = base_car(s.raw), road(s.raw)
     travel, step = sizing_options(s.raw)
@@ -81,7 +82,7 @@ def kernel_calls(s):
 
     def run() -> None:
         for s0, p, rt, rz, dts, n_steps in calls:
-            integrate_batch(s0, p, rt, rz, 0.0, dts, n_steps)
+            integrate_batch(s0, p, rt, rz, 0.0, dts, n_steps, WK.step_filters(dts))
 
     return run
 

@@ -32,9 +32,12 @@ THIRD_OCTAVES = 10.0 ** (np.arange(-10, 21) / 10.0)
 
 def _gain_of_step_filter(weighting, dt: float, frequency: np.ndarray) -> np.ndarray:
     """|a_w / a| of the packed step filter for a steady sine a = e^(j w t), a' = j w a, from its
-    z-transform: x_{n+1} = PHI x_n + GAMMA (a_n, a_n', a_{n+1}, a_{n+1}')."""
+    z-transform: x_{n+1} = PHI x_n + GAMMA (a_n, a_n', a_{n+1}, a_{n+1}'), PHI block diagonal."""
     packed = weighting.step_filter(dt)
-    phi = packed[L.F_PHI:L.F_GAMMA].reshape(L.WK_STATES, L.WK_STATES)
+    blocks = packed[L.F_PHI:L.F_GAMMA].reshape(L.WK_STATES // 2, 2, 2)
+    phi = np.zeros((L.WK_STATES, L.WK_STATES))
+    for k, block in enumerate(blocks):
+        phi[2 * k:2 * k + 2, 2 * k:2 * k + 2] = block
     gamma = packed[L.F_GAMMA:L.F_C].reshape(L.WK_STATES, 4)
     c = packed[L.F_C:L.N_FILTER]
     out = []
@@ -53,6 +56,32 @@ def test_the_kernels_weighting_has_annex_as_gain_at_the_third_octaves(weighting,
     0.1 % from 0.1 to 100 Hz even at 1 kHz, where a bilinear transform errs by 1.7 % at 63 Hz."""
     gain = _gain_of_step_filter(weighting, 1.0 / fs, THIRD_OCTAVES)
     assert gain == pytest.approx(iso2631.weighting_magnitude(THIRD_OCTAVES, weighting), rel=1e-3)
+
+
+def test_the_step_filter_is_the_augmented_systems_matrix_exponential():
+    """The eigenbasis series (Weighting.step_filters) against scipy's expm of the filter and its
+    cubic input as one system, mapped to the modal states: to 1e-12 of the largest entry."""
+    from scipy.linalg import expm
+
+    for weighting in (WK, WD):
+        a, b, c = weighting.state_space()
+        t = weighting.modal_basis()
+        n = a.shape[0]
+        for dt in (1e-4, 3.2e-4, 2e-3):
+            augmented = np.zeros((n + 4, n + 4))
+            augmented[:n, :n], augmented[:n, n] = a, b
+            augmented[n, n + 1] = augmented[n + 1, n + 2] = augmented[n + 2, n + 3] = 1.0
+            e = expm(augmented * dt)
+            hermite = np.array([[1, 0, 0, 0], [0, 1, 0, 0], [-6 / dt**2, -4 / dt, 6 / dt**2, -2 / dt],
+                                [12 / dt**3, 6 / dt**2, -12 / dt**3, 6 / dt**2]])
+            phi = np.linalg.solve(t, e[:n, :n] @ t)
+            gamma = np.linalg.solve(t, e[:n, n:] @ hermite)
+            blocks = np.concatenate([phi[2 * k:2 * k + 2, 2 * k:2 * k + 2].ravel() for k in range(n // 2)])
+            expected = np.concatenate([blocks, gamma.ravel(), c @ t])
+            got = weighting.step_filter(dt)
+            assert np.max(np.abs(got - expected)) <= 1e-12 * np.max(np.abs(expected))
+            off_block = phi * (np.kron(np.eye(n // 2), np.ones((2, 2))) == 0.0)
+            assert np.max(np.abs(off_block)) <= 1e-12 * np.max(np.abs(phi))
 
 
 def test_the_kernels_filter_run_on_a_sine_settles_to_annex_as_gain():
@@ -187,16 +216,16 @@ def test_a_settling_time_is_left_out_of_the_measures():
     assert later.max_jerk == whole.max_jerk  # the extremes are of the whole run
 
 
-def test_a_window_of_more_samples_than_the_ring_is_summed_in_blocks():
-    """At dt = 0.1 ms a 1 s window holds 10,000 samples, more than the ring's 4,096: blocks of 3
-    samples, 3,333 to a window; MTVV within 0.1 % of the linear running r.m.s. of the history."""
+def test_a_window_of_many_samples_is_summed_in_blocks():
+    """At dt = 0.1 ms a 1 s window holds 10,000 samples: 250 blocks of 40 on the ring; MTVV within
+    0.1 % of the per-sample linear running r.m.s. of the history."""
     road, duration = _roads()["pothole"][0], 2.5
     car = replace(thesis_car(3), tire_can_lift=True)
     response = simulate(car, road, duration, RK4(dt=1e-4))
     fs = 1.0 / float(np.median(np.diff(response.time)))
     aw = iso2631.weight_acceleration(response["body_acceleration"], fs)
     summary = response.summary()
-    assert L.RUN_RING < 10_000
+    assert L.RUN_RING < 10_000 / 2
     expected = float(iso2631.maximum_transient_vibration_value(aw, fs))
     assert summary.maximum_transient_vibration_value == pytest.approx(expected, rel=1e-3)
 

@@ -27,7 +27,6 @@ import numpy as np
 from smoothride.dampers import (
     BlowOff,
     InertialValveDamper,
-    OrificeDamper,
 )
 from smoothride.design import (
     equations as eq,
@@ -168,8 +167,9 @@ def pack_columns(car: QuarterCar, table, road, *, valve_travel: str = "needed",
         parts[part][field] = column
     damper = car.damper
     valid = np.ones(n, dtype=bool)
-    valved = isinstance(damper, InertialValveDamper)
-    if not isinstance(damper, (OrificeDamper, InertialValveDamper)) or (parts["valve"] and not valved):
+    own = damper.orifice_damper
+    valve_record = damper.valves()[0]
+    if own is None or (parts["valve"] and valve_record is None):
         # a damper concept's cars are made one by one; a car without a valve is refused by apply
         return PackedCases(params, rt, rz, np.full(n, math.nan), np.zeros(n, dtype=bool))
 
@@ -186,17 +186,18 @@ def pack_columns(car: QuarterCar, table, road, *, valve_travel: str = "needed",
         if parts["blowoff"]:
             # without a blow-off of the car's own and no pressure column the pressure is NaN: held back
             # for apply, which says why it refuses
-            record = (damper.orifice if isinstance(damper, InertialValveDamper) else damper).blowoff
-            blowoff = _BlowOffColumns(parts["blowoff"].get("pressure", getattr(record, "pressure", math.nan)),
-                                      parts["blowoff"].get("slope_ratio", getattr(record, "slope_ratio",
-                                                                                  _DEFAULT_SLOPE_RATIO)))
+            record = own.blowoff
+            pressure = record.pressure if record is not None else math.nan
+            slope = record.slope_ratio if record is not None else _DEFAULT_SLOPE_RATIO
+            blowoff = _BlowOffColumns(parts["blowoff"].get("pressure", pressure),
+                                      parts["blowoff"].get("slope_ratio", slope))
             check(blowoff.pressure)
             check(blowoff.slope_ratio, strict=False, high=1.0)
             orifice = orifice | {"blowoff": blowoff}
         if vehicle:
             write_columns(params, car, vehicle=vehicle)
         travel = np.full(n, math.nan)
-        if isinstance(damper, InertialValveDamper):
+        if isinstance(damper, InertialValveDamper):  # the valve's sizing needs the valve damper itself
             fields = parts["valve"]
             valve: dict = {}
             max_opening: object = damper.valve.max_opening
@@ -382,10 +383,10 @@ def run_fields(car: QuarterCar, road, duration: float, *, vehicle: dict | None =
     row, rt, rz = pack(car, road)
     params = np.tile(row, (n, 1))
     write_columns(params, car, vehicle=vehicle, orifice=orifice, valve=valve)
-    damper = car.damper
+    up = car.damper.valves()[0]
     travel = np.full(n, math.nan)
-    if isinstance(damper, InertialValveDamper):
-        travel[:] = (valve or {}).get("max_opening", damper.valve.max_opening)
+    if up is not None:
+        travel[:] = (valve or {}).get("max_opening", up.max_opening)
     return run_rows(PackedCases(params, rt, rz, travel, np.ones(n, dtype=bool)), road, duration, solver=solver,
                     metrics=metrics)
 

@@ -154,11 +154,11 @@ def _apply_extra(car: QuarterCar, extra: dict) -> QuarterCar:
     set (SI): the valve's travel and preload, the orifice's rebound factor and Coulomb friction,
     and its blow-off, made (slope ratio 0.1) where the damper has none."""
     damper = car.damper
-    valved = damper if isinstance(damper, InertialValveDamper) else None
-    orifice = valved.orifice if valved is not None else damper
-    valve = valved.valve if valved is not None else None
-    if not isinstance(orifice, OrificeDamper):
+    own = damper.orifice_damper
+    valve, down_valve = damper.valves()
+    if own is None:
         raise ParameterError(f"{next(iter(extra))}: the damper has no orifice (a {type(damper).__name__})")
+    orifice: OrificeDamper = own
     fields = {k.split(".", 1)[1]: v for k, v in extra.items() if k.startswith("damper.")}
     if fields:
         orifice = replace(orifice, **fields)
@@ -176,9 +176,9 @@ def _apply_extra(car: QuarterCar, extra: dict) -> QuarterCar:
         if valve is None:
             raise ParameterError(f"{next(iter(valve_fields))}: the damper has no valve")
         valve = replace(valve, **valve_fields)
-    if valved is None or valve is None:
+    if valve is None:
         return car.with_damper(orifice)
-    return car.with_damper(InertialValveDamper(orifice, valve, valved.down_valve))
+    return car.with_damper(InertialValveDamper(orifice, valve, down_valve))
 
 
 def _apply_study(car: QuarterCar, values: dict, travel: str, design_step: float) -> QuarterCar:

@@ -266,7 +266,7 @@ def _ride_columns(met: np.ndarray, n: np.ndarray) -> dict[str, np.ndarray]:
     """The ride measures of metric rows ``met`` over their ``n`` measured samples (ISO 2631-1's
     a_w, VDV, MTVV and crest factor; tire load; travel), in ``Summary.UNITS``' units."""
     aw = np.sqrt(met[:, L.M_SUM_AW2] / n)
-    window = met[:, L.M_RUN_BLOCK] * met[:, L.M_RUN_BLOCKS]
+    window = met[:, L.M_RUN_WINDOW]
     run_max = met[:, L.M_RUN_MAX]
     return {
         "weighted_rms": aw,

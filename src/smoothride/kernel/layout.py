@@ -156,32 +156,43 @@ M_PEAK_DYN_TIRE = 27  # max |tire force - static load| [N]
 M_N_LIFTOFF = 28  # samples with the total tire force <= 0
 M_SUM_TRAVEL2 = 29  # sum of (y - x)^2 [m^2]
 M_PEAK_TRAVEL = 30  # max |y - x| [m]
-# the running r.m.s. of a_w (ISO 2631-1 clause 6.3.1, linear, tau = RUNNING_TIME): the squares of
-# a_w are summed in blocks of M_RUN_BLOCK samples, a ring of M_RUN_BLOCKS blocks (a window) kept
-# beside the metrics (kernel.metrics.running_update)
-M_RUN_BLOCK = 31  # samples per block
-M_RUN_BLOCKS = 32  # blocks per window
+# the running r.m.s. of a_w (ISO 2631-1 clause 6.3.1, linear, tau = RUNNING_TIME, N = tau / dt
+# samples): the squares of a_w are summed in blocks of B samples, the last K + 1 on a ring kept
+# beside the metrics (N = K B + R, 0 <= R < B; kernel.metrics.metrics_update, running_update)
+M_RUN_BLOCK = 31  # B, samples per block
+M_RUN_BLOCKS = 32  # K, whole blocks per window
 M_RUN_PART = 33  # sum of a_w^2 over the block being filled
 M_RUN_FILL = 34  # samples in that block
-M_RUN_POS = 35  # ring position of the next block
+M_RUN_POS = 35  # ring position of the oldest block (the next one written)
 M_RUN_DONE = 36  # blocks completed
-M_RUN_SUM = 37  # sum of a_w^2 over the last window's blocks
-M_RUN_MAX = 38  # its largest value over full windows
+M_RUN_SUM = 37  # sum of a_w^2 over the K - 1 latest whole blocks
+M_RUN_MAX = 38  # the largest sum of a_w^2 over a full window ending at a sample
 M_N_ALL = 39  # samples so far (measured or not)
 M_PREV_ACC = 40  # the body acceleration at the previous sample [m/s^2]
 M_PREV_JERK = 41  # the body jerk there [m/s^3]
 M_JERK_JUMP = 42  # the largest change of body jerk from one sample to the next, into a measured sample [m/s^3]
-M_WK_STATE = 43  # the weighting filter's WK_STATES states (kernel.metrics.weighted)
+M_RUN_NEAR = 43  # the whole block K back (the window's first, in part) [m^2/s^4]
+M_RUN_FAR = 44  # the block before it (in the window while the block being filled holds fewer than R)
+M_RUN_REST = 45  # R
+M_RUN_WINDOW = 46  # N, samples per window
+M_WK_STATE = 47  # the weighting filter's WK_STATES states (kernel.metrics.weighted)
 WK_STATES = 8  # four second-order sections
 N_METRICS = M_WK_STATE + WK_STATES
 
 # --- the weighting filter of a case (its exact discretisation at the case's step) ----------------
-F_PHI = 0  # state transition over a step, WK_STATES x WK_STATES, row by row
-F_GAMMA = F_PHI + WK_STATES * WK_STATES  # input matrix, WK_STATES x 4, row by row: the step's start
+# the states are modal: pairs (a mode's two states, WK_STATES / 2 of them) that the transition
+# over a step mixes only within the pair
+F_PHI = 0  # state transition over a step: per pair its 2 x 2 block, row by row
+F_GAMMA = F_PHI + 2 * WK_STATES  # input matrix, WK_STATES x 4, row by row: the step's start
 # and end accelerations and jerks (a0, a0', a1, a1'), whose cubic Hermite interpolant is its input
 F_C = F_GAMMA + WK_STATES * 4  # output row: a_w = C z
 N_FILTER = F_C + WK_STATES
 #: ISO 2631-1's running r.m.s. integration time tau [s] (clause 6.3.1: 1 s)
 RUNNING_TIME = 1.0
-#: the most blocks a running window is kept in (a window of more samples sums them in blocks)
-RUN_RING = 4096
+#: the blocks a running window's ring holds, at most (K + 1): a window of N samples sums them in
+#: blocks of B = ceil(N / (RUN_RING - 1)); the window ending at a sample is the block being filled,
+#: the K - 1 whole blocks before it and the share of the one or two oldest blocks that lies inside
+#: the window, taken as even within those (exact for B = 1, N < RUN_RING).  Why not every sample:
+#: a block closed at every step costs more than the rest of the ride measures together (the ring is
+#: read and written lane by lane)
+RUN_RING = 256

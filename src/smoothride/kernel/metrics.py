@@ -19,16 +19,17 @@ transform at the same rate errs by 0.3 % at 80 Hz).
 
 The measured samples are those at or after the measurement's start (a settling time skipped);
 the filter runs from the run's start, so its transient has passed too.  The running r.m.s.
-(clause 6.3.1, linear integration over tau = 1 s) keeps the squares of a_w in blocks of B samples
-on a ring of K blocks (B = 1, exact, for windows of up to :data:`~smoothride.kernel.layout.RUN_RING`
-samples; beyond, B samples a block and windows of K B ~ tau fs samples that start on a block).
+(clause 6.3.1, linear integration over tau = 1 s, windows of N = tau fs samples ending at every
+sample) keeps the squares of a_w in blocks of B samples on a ring of the latest
+:data:`~smoothride.kernel.layout.RUN_RING` at most; the part of the oldest blocks inside a window
+is taken as even within them (B = 1, exact, below 256 samples a window).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from smoothride.kernel.compiler import BLOCK, HOT, LANE, njit
+from smoothride.kernel.compiler import HOT, LANE, njit
 from smoothride.kernel.layout import (
     F_C,
     F_GAMMA,
@@ -60,11 +61,15 @@ from smoothride.kernel.layout import (
     M_RUN_BLOCK,
     M_RUN_BLOCKS,
     M_RUN_DONE,
+    M_RUN_FAR,
     M_RUN_FILL,
     M_RUN_MAX,
+    M_RUN_NEAR,
     M_RUN_PART,
     M_RUN_POS,
+    M_RUN_REST,
     M_RUN_SUM,
+    M_RUN_WINDOW,
     M_START,
     M_SUM_ACC2,
     M_SUM_AW2,
@@ -119,10 +124,12 @@ def metrics_init(met, mi, n, dt, start):
         met[mi + i * n] = 0.0
     met[mi + M_DT * n] = dt
     met[mi + M_START * n] = start
-    window = max(1, round(RUNNING_TIME / dt))
-    block = (window + RUN_RING - 1) // RUN_RING
+    window = max(2, round(RUNNING_TIME / dt))
+    block = (window + RUN_RING - 2) // (RUN_RING - 1)
+    met[mi + M_RUN_WINDOW * n] = window
     met[mi + M_RUN_BLOCK * n] = block
-    met[mi + M_RUN_BLOCKS * n] = max(1, round(window / block))
+    met[mi + M_RUN_BLOCKS * n] = window // block
+    met[mi + M_RUN_REST * n] = window - (window // block) * block
     met[mi + M_RUN_MAX * n] = -np.inf
     met[mi + M_MAX_X * n] = -np.inf
     met[mi + M_MAX_ACC * n] = -np.inf
@@ -226,28 +233,36 @@ def metrics_update(met, mi, n, t, s, si, o, oi, p, pi, f, fi):
     met[mi + M_SUM_TRAVEL2 * n] += on * (travel * travel)
     met[mi + M_PEAK_TRAVEL * n] = max(met[mi + M_PEAK_TRAVEL * n], on * abs(travel))
     met[mi + M_JERK_JUMP * n] = max(met[mi + M_JERK_JUMP * n], on * jump)
-    met[mi + M_RUN_PART * n] += on * aw2
-    met[mi + M_RUN_FILL * n] += on
+    part = met[mi + M_RUN_PART * n] + on * aw2
+    fill = met[mi + M_RUN_FILL * n] + on
+    met[mi + M_RUN_PART * n], met[mi + M_RUN_FILL * n] = part, fill
+    # the window of N samples ending here: the block being filled, the K - 1 whole blocks before it
+    # and the share inside it of the block K back and of the one before (their samples taken as even)
+    block, rest = met[mi + M_RUN_BLOCK * n], met[mi + M_RUN_REST * n]
+    window = (part + met[mi + M_RUN_SUM * n] + met[mi + M_RUN_NEAR * n] * min(1.0, 1.0 - (fill - rest) / block)
+              + met[mi + M_RUN_FAR * n] * max(0.0, (rest - fill) / block))
+    full = (on > 0.0) & (met[mi + M_RUN_DONE * n] * block + fill >= met[mi + M_RUN_WINDOW * n])
+    met[mi + M_RUN_MAX * n] = max(met[mi + M_RUN_MAX * n], window if full else -np.inf)
 
 
-@njit(**BLOCK)
-def _dot8(f, q, n, z):
-    """sum_k f[q + k n] z[k] over the eight entries of ``z``."""
-    return (f[q] * z[0] + f[q + n] * z[1] + f[q + 2 * n] * z[2] + f[q + 3 * n] * z[3]
-            + f[q + 4 * n] * z[4] + f[q + 5 * n] * z[5] + f[q + 6 * n] * z[6] + f[q + 7 * n] * z[7])
+@njit(**LANE)
+def _pair(f, k, n, fi, qa, qb, u):
+    """The weighting filter's mode ``k`` over a step: its 2 x 2 block of the transition (``F_PHI``)
+    times its states ``(qa, qb)`` plus its two rows of the input matrix (``F_GAMMA``) times the
+    step's ends ``u``."""
+    b = fi + (F_PHI + 4 * k) * n
+    g = fi + (F_GAMMA + 8 * k) * n
+    ya = f[b] * qa + f[b + n] * qb + f[g] * u[0] + f[g + n] * u[1] + f[g + 2 * n] * u[2] + f[g + 3 * n] * u[3]
+    g += 4 * n
+    yb = (f[b + 2 * n] * qa + f[b + 3 * n] * qb + f[g] * u[0] + f[g + n] * u[1] + f[g + 2 * n] * u[2]
+          + f[g + 3 * n] * u[3])
+    return ya, yb
 
 
-@njit(**BLOCK)
-def _filter_row(f, g, q, n, u, z):
-    """One new state of the weighting filter: row ``q`` of its transition (``F_PHI``) times the
-    states ``z`` plus row ``g`` of its input matrix (``F_GAMMA``) times the step's ends ``u``."""
-    return f[g] * u[0] + f[g + n] * u[1] + f[g + 2 * n] * u[2] + f[g + 3 * n] * u[3] + _dot8(f, q, n, z)
-
-
-@njit(**HOT)
+@njit(**LANE)
 def weighted(met, mi, n, acc, jerk, f, fi):
-    """The weighted acceleration a_w at this sample: the filter's states advanced over the step
-    from the previous sample (their exact response to the cubic Hermite interpolant of the
+    """The weighted acceleration a_w at this sample: the filter's (modal) states advanced over the
+    step from the previous sample (their exact response to the cubic Hermite interpolant of the
     acceleration between the two), then a_w = C z.  At a run's first sample the states are at rest.
 
     Parameters
@@ -275,37 +290,29 @@ def weighted(met, mi, n, acc, jerk, f, fi):
     """
     moves = 0.0 if met[mi + M_N_ALL * n] == 0.0 else 1.0  # a run's first sample: at rest
     a0, j0 = met[mi + M_PREV_ACC * n], met[mi + M_PREV_JERK * n]
-    # the states, loaded before any is written and written out one by one (no array is made, and the
-    # lanes' loop vectorises)
-    z0, z1 = met[mi + M_WK_STATE * n], met[mi + (M_WK_STATE + 1) * n]
-    z2, z3 = met[mi + (M_WK_STATE + 2) * n], met[mi + (M_WK_STATE + 3) * n]
-    z4, z5 = met[mi + (M_WK_STATE + 4) * n], met[mi + (M_WK_STATE + 5) * n]
-    z6, z7 = met[mi + (M_WK_STATE + 6) * n], met[mi + (M_WK_STATE + 7) * n]
+    # mode by mode (their states are pairs the step does not mix), written out (no array is made, and
+    # the lanes' loop vectorises)
     u = (a0, j0, acc, jerk)
-    z = (z0, z1, z2, z3, z4, z5, z6, z7)
-    y0 = moves * _filter_row(f, fi + (F_GAMMA + 0) * n, fi + (F_PHI + 0) * n, n, u, z)
-    y1 = moves * _filter_row(f, fi + (F_GAMMA + 4) * n, fi + (F_PHI + 8) * n, n, u, z)
-    y2 = moves * _filter_row(f, fi + (F_GAMMA + 8) * n, fi + (F_PHI + 16) * n, n, u, z)
-    y3 = moves * _filter_row(f, fi + (F_GAMMA + 12) * n, fi + (F_PHI + 24) * n, n, u, z)
-    y4 = moves * _filter_row(f, fi + (F_GAMMA + 16) * n, fi + (F_PHI + 32) * n, n, u, z)
-    y5 = moves * _filter_row(f, fi + (F_GAMMA + 20) * n, fi + (F_PHI + 40) * n, n, u, z)
-    y6 = moves * _filter_row(f, fi + (F_GAMMA + 24) * n, fi + (F_PHI + 48) * n, n, u, z)
-    y7 = moves * _filter_row(f, fi + (F_GAMMA + 28) * n, fi + (F_PHI + 56) * n, n, u, z)
-    ys = (y0, y1, y2, y3, y4, y5, y6, y7)
-    for r in range(8):
-        met[mi + (M_WK_STATE + r) * n] = ys[r]
+    z = mi + M_WK_STATE * n
     c = fi + F_C * n
-    aw = _dot8(f, c, n, ys)
+    y0, y1 = _pair(f, 0, n, fi, met[z], met[z + n], u)
+    y2, y3 = _pair(f, 1, n, fi, met[z + 2 * n], met[z + 3 * n], u)
+    y4, y5 = _pair(f, 2, n, fi, met[z + 4 * n], met[z + 5 * n], u)
+    y6, y7 = _pair(f, 3, n, fi, met[z + 6 * n], met[z + 7 * n], u)
+    met[z], met[z + n], met[z + 2 * n], met[z + 3 * n] = moves * y0, moves * y1, moves * y2, moves * y3
+    met[z + 4 * n], met[z + 5 * n], met[z + 6 * n], met[z + 7 * n] = moves * y4, moves * y5, moves * y6, moves * y7
+    aw = moves * (f[c] * y0 + f[c + n] * y1 + f[c + 2 * n] * y2 + f[c + 3 * n] * y3
+                  + f[c + 4 * n] * y4 + f[c + 5 * n] * y5 + f[c + 6 * n] * y6 + f[c + 7 * n] * y7)
     met[mi + M_PREV_ACC * n] = acc
     met[mi + M_PREV_JERK * n] = jerk
     met[mi + M_N_ALL * n] += 1.0
     return aw
 
 
-@njit(**HOT)
+@njit(**LANE)
 def running_update(met, mi, n, ring, ri):
-    """Close the running r.m.s.'s block once it holds its samples: it enters the ring, the oldest
-    leaves the window's sum, and a full window's sum is compared with the largest so far.
+    """Close the running r.m.s.'s block once it holds its samples: it enters the ring over the
+    oldest, and the sums :func:`metrics_update` reads move on by a block.
 
     Parameters
     ----------
@@ -323,18 +330,17 @@ def running_update(met, mi, n, ring, ri):
     """
     if met[mi + M_RUN_FILL * n] < met[mi + M_RUN_BLOCK * n]:
         return
+    # the ring holds the K + 1 latest whole blocks, the oldest at pos: write the new one there
+    size = int(met[mi + M_RUN_BLOCKS * n]) + 1
     pos = int(met[mi + M_RUN_POS * n])
     part = met[mi + M_RUN_PART * n]
-    total = met[mi + M_RUN_SUM * n] + part - ring[ri + pos]
+    near = ring[ri + (pos + 2) % size]  # K - 1 blocks back before this one: K back after it
+    met[mi + M_RUN_SUM * n] += part - near
+    met[mi + M_RUN_FAR * n] = met[mi + M_RUN_NEAR * n]
+    met[mi + M_RUN_NEAR * n] = near
     ring[ri + pos] = part
-    blocks = met[mi + M_RUN_BLOCKS * n]
-    pos += 1
-    met[mi + M_RUN_POS * n] = 0.0 if pos >= blocks else float(pos)
-    done = met[mi + M_RUN_DONE * n] + 1.0
-    met[mi + M_RUN_DONE * n] = done
-    met[mi + M_RUN_SUM * n] = total
-    if done >= blocks:
-        met[mi + M_RUN_MAX * n] = max(met[mi + M_RUN_MAX * n], total)
+    met[mi + M_RUN_POS * n] = float((pos + 1) % size)
+    met[mi + M_RUN_DONE * n] += 1.0
     met[mi + M_RUN_PART * n] = 0.0
     met[mi + M_RUN_FILL * n] = 0.0
 

@@ -27,6 +27,7 @@ from smoothride.benchmark.tuning import (
     nondominated_layers,
 )
 from smoothride.dampers import LinearDamper
+from smoothride.errors import ParameterError
 from smoothride.roads.events import BumpRoad
 from smoothride.roads.iso8608 import ISO8608Road
 from smoothride.simulation import simulate
@@ -210,6 +211,34 @@ def test_cli_json_has_the_fields_issue_17_names(monkeypatch, tmp_path):
     assert isinstance(out["verdict"]["text"], str) and "concepts" in out["verdict"]
     page = Path(tmp_path / "out" / "report.html").read_text()
     assert "transmissibility.png" in page  # the modern car's reference is linear: closed form shown
+
+
+def test_only_runs_the_road_cases_named_and_refuses_one_it_lacks(car):
+    settings = bm.only_roads(bm.full_settings(1), ["pothole@32km/h", " iso8608:C@80km/h"])
+    assert [rc.key for rc in settings.roads] == ["iso8608:C@80km/h", "pothole@32km/h"]
+    assert set(bm.road_keys()) == {rc.key for rc in bm.full_settings(1).roads}
+    with pytest.raises(ParameterError, match=r"only = 'iso8608:C@80km/h,bogus': the quick benchmark has no road "
+                                             r"case 'bogus'; one of iso8608:C@80km/h, edge@32km/h, pothole@32km/h"):
+        bm.only_roads(bm.quick_settings(1), ["iso8608:C@80km/h", "bogus"])
+
+
+def test_cli_only_runs_one_road_case_and_its_help_names_every_key(monkeypatch):
+    """``--only`` takes the benchmark's keys (its --help gives them all) and runs those road cases alone."""
+    import re
+
+    help_text = " ".join(run_cli("benchmark", "--help").stdout.split())
+    classes = re.search(r"classes ([A-E])-([A-E]) at 30, 80, 130 km/h", help_text).group(1, 2)
+    for key in bm.road_keys():
+        if key.startswith("iso8608:"):
+            assert classes[0] <= key[8] <= classes[1] and key.split("@")[1] in ("30km/h", "80km/h", "130km/h")
+        else:
+            assert key in help_text
+    monkeypatch.setattr(bm, "quick_settings", lambda seeds=2: tiny_settings(seeds))
+    doc = json.loads(run_cli("benchmark", "--quick", "--only", "edge@32km/h", "--json").stdout)
+    assert {f["key"] for f in doc["fronts"]} == {"edge@32km/h"}
+    refused = run_cli("benchmark", "--quick", "--only", "nowhere")
+    assert refused.exit_code == 2 and "Traceback" not in refused.stderr
+    assert "--only = 'nowhere'" in refused.stderr and "edge@32km/h" in refused.stderr
 
 
 def test_cli_refuses_a_missing_car_file_in_one_line(tmp_path):

@@ -15,9 +15,11 @@ from smoothride.benchmark.run import (
     full_settings,
     json_document,
     modern_car_path,
+    only_roads,
     quick_settings,
+    road_keys,
     run_benchmark,
 )
 
 __all__ = ["BenchmarkSettings", "benchmark_car", "full_settings", "json_document", "modern_car_path",
-           "quick_settings", "run_benchmark"]
+           "only_roads", "quick_settings", "road_keys", "run_benchmark"]

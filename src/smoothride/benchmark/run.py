@@ -10,7 +10,7 @@ import math
 import os
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -94,6 +94,47 @@ def quick_settings(seeds: int = 2) -> BenchmarkSettings:
     roads = road_cases(classes=("C",), speeds_km_h=(DESIGN_SPEED_KM_H,), seeds=_seeds(seeds), random_duration=4.0,
                        washboard=False)
     return BenchmarkSettings(roads, TuningSettings(base_exponent=3, max_exponent=4, candidates=4), "quick")
+
+
+def road_keys() -> tuple[str, ...]:
+    """The keys of the full benchmark's road cases (``iso8608:C@80km/h``, ``pothole@32km/h``, ...).
+
+    Returns
+    -------
+    tuple of str
+        In the benchmark's order.
+    """
+    return tuple(rc.key for rc in road_cases(seeds=(0,)))
+
+
+def only_roads(settings: BenchmarkSettings, keys) -> BenchmarkSettings:
+    """``settings`` on those of its road cases whose keys are in ``keys``, in the settings' order.
+
+    Parameters
+    ----------
+    settings : BenchmarkSettings
+        The benchmark.
+    keys : iterable of str
+        Road-case keys (:func:`road_keys`).
+
+    Returns
+    -------
+    BenchmarkSettings
+        The same settings on those roads.
+
+    Raises
+    ------
+    ParameterError
+        Naming a key the settings have no road case for, and the keys they have.
+    """
+    wanted = [k.strip() for k in keys if k.strip()]
+    have = [rc.key for rc in settings.roads]
+    unknown = [k for k in wanted if k not in have]
+    if not wanted or unknown:
+        raise ParameterError(f"only = {','.join(wanted) or '(nothing)'!r}: the {settings.label} benchmark has no "
+                             f"road case {unknown[0] if unknown else '(none given)'!r}; one of {', '.join(have)}",
+                             parameter="only")
+    return replace(settings, roads=tuple(rc for rc in settings.roads if rc.key in wanted))
 
 
 def _seeds(n) -> tuple[int, ...]:

@@ -19,9 +19,13 @@ from smoothride.commands._options import echo_json, json_option, out_option
 @click.option("--workers", type=click.IntRange(min=1), default=None,
               help="Tune the concepts on a local Dask cluster of this many worker processes.")
 @click.option("--scheduler", default=None, help="Tune the concepts on this Dask scheduler (tcp://HOST:PORT).")
+@click.option("--only", default=None, metavar="KEY[,KEY]",
+              help="Only these road cases: iso8608:A@30km/h ... iso8608:E@130km/h (classes A-E at 30, 80, "
+                   "130 km/h), edge@32km/h, pothole@32km/h, washboard@48km/h (--quick has iso8608:C@80km/h, "
+                   "edge@32km/h and pothole@32km/h).")
 @json_option("the benchmark")
 @out_option("report.html, benchmark.json and the figures")
-def benchmark(car, quick, seeds, workers, scheduler, as_json, out_dir) -> None:
+def benchmark(car, quick, seeds, workers, scheduler, only, as_json, out_dir) -> None:
     """Tune every damper concept on its own parameters for CAR and judge the thesis's claim.
 
     CAR: a car TOML file (its [vehicle] and, as the reference, its first damper), "thesis" (the
@@ -32,6 +36,7 @@ def benchmark(car, quick, seeds, workers, scheduler, as_json, out_dir) -> None:
         benchmark_car,
         full_settings,
         json_document,
+        only_roads,
         quick_settings,
         run_benchmark,
     )
@@ -39,6 +44,8 @@ def benchmark(car, quick, seeds, workers, scheduler, as_json, out_dir) -> None:
 
     vehicle, name = benchmark_car(car)
     settings = quick_settings(seeds or 2) if quick else full_settings(seeds or 5)
+    if only is not None:
+        settings = only_roads(settings, only.split(","))
     pool = executor(scheduler, workers) if (scheduler or workers) else None
     try:
         doc = run_benchmark(vehicle, settings, name, executor=pool,

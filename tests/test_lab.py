@@ -58,3 +58,27 @@ def test_headline_of_the_printed_rows():
     h = lab.headline(lab.reproduce_ramp_tables([r for r in RAMP_TESTS if r.table == 2]))
     assert h["measured_jerk_reduction"] == pytest.approx(31.34, abs=0.01)
     assert h["measured_acceleration_reduction"] == pytest.approx(15.61, abs=0.01)
+
+
+@pytest.mark.parametrize("inertial", [False, True], ids=["conventional", "inertial"])
+def test_the_rigs_overdamped_wheel_hop_takes_a_fifth_of_the_steps_at_the_adaptive_references_accuracy(inertial):
+    """The regularised friction (1 lb over 0.01 in/s) overdamps the rig's wheel hop: a real mode of
+    765 rad/s, which the step rule resolves at 60 steps per 2 pi / |lambda| (modes.REAL_MODE_STEPS)
+    where an oscillating mode takes 300: a fifth of the steps.  The 1-inch lab ramp then agrees with
+    a tight adaptive reference (rtol 1e-10) within 1e-4 in peak jerk, peak acceleration and overshoot
+    (over all 22 rows of Tables 1-2 the worst is 6.5e-5; the thesis rule's own error in shock #1's
+    peak jerk is 4.2e-4, bench/bench_quarter_car.py)."""
+    from smoothride.solvers import modes
+    from smoothride.solvers.packing import car_params
+
+    car = lab.rig(lab.inertial_damper(24, "10W") if inertial else lab.conventional_damper(24, "10W"))
+    rates = modes.mode_rates(car_params(car)[None])[0]
+    assert rates[1] == pytest.approx(765.0, rel=1e-3)  # the wheel hop, real: friction's slope F_c / v_c
+    dt = sr.RK4().step_for(car)
+    assert dt == pytest.approx(2.0 * math.pi / rates[1] / modes.REAL_MODE_STEPS, rel=1e-12)
+    assert modes.REAL_MODE_STEPS * 5 == modes.STEPS_PER_PERIOD
+    road = sr.Ramp(INCH, 15.4 * INCH)
+    fixed = sr.simulate(car, road, 1.5).summary()
+    tight = sr.simulate(car, road, 1.5, sr.Adaptive(rtol=1e-10, atol=1e-12)).summary()
+    for name in ("peak_jerk", "peak_acceleration", "overshoot_percent"):
+        assert getattr(fixed, name) == pytest.approx(getattr(tight, name), rel=1e-4), name

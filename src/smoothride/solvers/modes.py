@@ -1,7 +1,12 @@
 """Natural modes of the linearised quarter car, for the time-step rule and its check.
 
 The thesis used a time step of about 1/300 of the valve's natural period (Chapter II).  We apply
-that rule to the fastest mode of the model, and refuse steps outside RK4's stability region.
+that rule to the fastest oscillating mode of the model, and refuse steps outside RK4's stability
+region.  A real (non-oscillating) mode has no period to resolve: it decays as e^(lambda t), and
+RK4 follows it to (|lambda| dt)^5 / 120 a step, so it takes :data:`REAL_MODE_STEPS` steps per
+2 pi / |lambda| instead.  Such a mode is what the regularised Coulomb friction makes of the wheel
+hop (its slope F_c / v_c overdamps it: 765 rad/s on the lab rig), where the thesis's rule took 17
+times the steps of the same car without friction; now 3.5 times.
 """
 
 from __future__ import annotations
@@ -18,6 +23,11 @@ from smoothride.vehicles import QuarterCar
 
 #: steps per period of the fastest mode, the thesis's rule
 STEPS_PER_PERIOD = 300
+#: steps per 2 pi / |lambda| of a real mode (|lambda| dt = 0.105: RK4's local error 1e-7 of the mode
+#: a step), a fifth of :data:`STEPS_PER_PERIOD`
+REAL_MODE_STEPS = 60
+#: a root counts as real where its imaginary part is below this share of its modulus
+_REAL_ROOT = 1e-9
 #: largest |lambda| dt accepted; RK4 is stable up to about 2.8 on both axes
 _STABILITY_LIMIT = 2.0
 
@@ -219,6 +229,41 @@ def fastest_rates(params: np.ndarray) -> np.ndarray:
     return mode_rates(params).max(axis=1)
 
 
+def step_rates(params: np.ndarray) -> np.ndarray:
+    """The rate the step rule resolves in each packed case [rad/s]: the fastest mode's |lambda|, a
+    real mode's scaled by REAL_MODE_STEPS / STEPS_PER_PERIOD (it needs a fifth of the steps).
+
+    The roots of a car with Coulomb friction are taken from LAPACK (its friction's slope can make
+    the wheel hop real); other cars keep :func:`mode_rates`' moduli as they are (their body and
+    wheel-hop modes oscillate).
+
+    Parameters
+    ----------
+    params : ndarray
+        Packed parameter rows [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(n,
+        N_PARAMS)``.
+
+    Returns
+    -------
+    rates : ndarray
+        [rad/s], shape ``(n,)``; the default step is 2 pi / (rate STEPS_PER_PERIOD).
+    """
+    p = np.atleast_2d(params)
+    rates = mode_rates(p)
+    out = rates.max(axis=1)
+    rubbing = (p[:, L.P_KIND] == L.DAMPER_ORIFICE) & (p[:, L.P_FC] > 0.0)
+    if np.any(rubbing):
+        q = p[rubbing]
+        c = q[:, L.P_CV] * (q[:, L.P_A] / q[:, L.P_AC]) * np.maximum(q[:, L.P_COMP], q[:, L.P_REB]) \
+            + q[:, L.P_FC] / q[:, L.P_VC]
+        roots = np.linalg.eigvals(_system_matrices(q[:, L.P_M1], q[:, L.P_M2], q[:, L.P_K], q[:, L.P_KT], c))
+        size = np.abs(roots)
+        real = np.abs(roots.imag) <= _REAL_ROOT * size
+        resolved = np.where(real, size * (REAL_MODE_STEPS / STEPS_PER_PERIOD), size).max(axis=1)
+        out[rubbing] = np.maximum(resolved, rates[rubbing, 2:].max(axis=1))
+    return out
+
+
 def checked_steps(cars, dt: float | None, params: np.ndarray | None = None) -> np.ndarray:
     """:func:`checked_step` for many cars at once [s]; ``params`` are their packed rows, if at hand.
 
@@ -259,7 +304,8 @@ def row_steps(params: np.ndarray, dt: float | None) -> tuple[np.ndarray, np.ndar
         Packed parameter rows [SI, entry by entry as smoothride.kernel.layout lists them], shape ``(n,
         N_PARAMS)``.
     dt : float or None
-        The step [s]; ``None`` for the thesis's rule (1/300 of the fastest mode's period).
+        The step [s]; ``None`` for the rule (1/300 of the fastest oscillating mode's period,
+        :func:`step_rates`).
 
     Returns
     -------
@@ -268,9 +314,10 @@ def row_steps(params: np.ndarray, dt: float | None) -> tuple[np.ndarray, np.ndar
     stable : ndarray of bool
         False where ``dt`` is too large for the case's fastest mode (:func:`checked_step` refuses it).
     """
-    rate = fastest_rates(params)
     if dt is None:
+        rate = step_rates(params)
         return 2.0 * math.pi / rate / STEPS_PER_PERIOD, np.ones(len(rate), dtype=bool)
+    rate = fastest_rates(params)
     return np.full(len(rate), float(dt)), ~(rate * dt > _STABILITY_LIMIT)
 
 
@@ -291,7 +338,8 @@ def fastest_mode(car: QuarterCar) -> Mode:
 
 
 def checked_step(car: QuarterCar, dt: float | None) -> float:
-    """``dt``, or 1/300 of the fastest mode's period when ``None`` (the thesis's rule) [s].
+    """``dt``, or the rule's step when ``None`` (1/300 of the fastest oscillating mode's period, a
+    real mode's a fifth as fine: :func:`step_rates`) [s].
 
     Raises :class:`StepTooLargeError` if the step is too large for the fastest mode.
 
@@ -312,9 +360,9 @@ def checked_step(car: QuarterCar, dt: float | None) -> float:
     StepTooLargeError
         If ``dt`` is too large for the fastest mode.
     """
-    fastest = fastest_mode(car)
     if dt is None:
-        return fastest.period / STEPS_PER_PERIOD
+        return float(2.0 * math.pi / step_rates(car_params(car))[0] / STEPS_PER_PERIOD)
+    fastest = fastest_mode(car)
     if fastest.rate * dt > _STABILITY_LIMIT:
         raise StepTooLargeError(
             f"time step dt = {dt:g} s is too large for the {fastest.name} mode "

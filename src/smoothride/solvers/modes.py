@@ -122,6 +122,16 @@ def _concept_rates(p: np.ndarray) -> np.ndarray:
     return rates
 
 
+def _linearised(p: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(m1, m2, k, Kt, c) of orifice and valve cars linearised at rest: the damper's slope Cv m with
+    the valves closed (the larger of the compression and rebound factors) plus F_c / v_c of the
+    regularised friction [kg, kg, N/m, N/m, N s/m]."""
+    fc, vc = p[:, L.P_FC], p[:, L.P_VC]
+    friction = np.divide(fc, vc, out=np.zeros_like(fc), where=fc > 0.0)
+    c = p[:, L.P_CV] * (p[:, L.P_A] / p[:, L.P_AC]) * np.maximum(p[:, L.P_COMP], p[:, L.P_REB]) + friction
+    return p[:, L.P_M1], p[:, L.P_M2], p[:, L.P_K], p[:, L.P_KT], c
+
+
 def mode_rates(params: np.ndarray) -> np.ndarray:
     """|lambda| of each case's modes [rad/s], shape ``(n, 4)``: body, wheel hop, valve, down valve.
 
@@ -151,10 +161,7 @@ def mode_rates(params: np.ndarray) -> np.ndarray:
         if not np.all(concept):
             rates[~concept] = mode_rates(p[~concept])
         return rates
-    fc, vc = p[:, L.P_FC], p[:, L.P_VC]
-    friction = np.divide(fc, vc, out=np.zeros_like(fc), where=fc > 0.0)
-    c = p[:, L.P_CV] * (p[:, L.P_A] / p[:, L.P_AC]) * np.maximum(p[:, L.P_COMP], p[:, L.P_REB]) + friction
-    car = (p[:, L.P_M1], p[:, L.P_M2], p[:, L.P_K], p[:, L.P_KT], c)
+    car = _linearised(p)
     rates = np.empty((p.shape[0], 4))
     # the roots of the characteristic quartic (~0.5 us a case); LAPACK's eigenvalues of the
     # state matrix (~6 us) for the rare cases where they do not converge (near-double roots,
@@ -253,10 +260,7 @@ def step_rates(params: np.ndarray) -> np.ndarray:
     out = rates.max(axis=1)
     rubbing = (p[:, L.P_KIND] == L.DAMPER_ORIFICE) & (p[:, L.P_FC] > 0.0)
     if np.any(rubbing):
-        q = p[rubbing]
-        c = q[:, L.P_CV] * (q[:, L.P_A] / q[:, L.P_AC]) * np.maximum(q[:, L.P_COMP], q[:, L.P_REB]) \
-            + q[:, L.P_FC] / q[:, L.P_VC]
-        roots = np.linalg.eigvals(_system_matrices(q[:, L.P_M1], q[:, L.P_M2], q[:, L.P_K], q[:, L.P_KT], c))
+        roots = np.linalg.eigvals(_system_matrices(*_linearised(p[rubbing])))
         size = np.abs(roots)
         real = np.abs(roots.imag) <= _REAL_ROOT * size
         resolved = np.where(real, size * (REAL_MODE_STEPS / STEPS_PER_PERIOD), size).max(axis=1)

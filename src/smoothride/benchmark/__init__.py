@@ -6,7 +6,9 @@ on the thesis's claim (comfort without losing road holding).
 - :mod:`~smoothride.benchmark.measures`: comfort, road holding, travel, energy of a run;
 - :mod:`~smoothride.benchmark.tuning`: the sweep, the batch screen and the Pareto fronts;
 - :mod:`~smoothride.benchmark.verdict`: the matched comparison and the verdict;
-- :mod:`~smoothride.benchmark.run`: all of it for one car (:func:`run_benchmark`).
+- :mod:`~smoothride.benchmark.run`: all of it for one car (:func:`run_benchmark`);
+- :mod:`~smoothride.benchmark.bound`: the bound no suspension can beat (the LQ-optimal active
+  quarter car on the road's spectrum), and a linear suspension's exact r.m.s. values.
 """
 
 from smoothride.benchmark.run import (

@@ -17,7 +17,7 @@ import pytest
 
 import smoothride.benchmark as bm
 from smoothride.benchmark.concepts import CONCEPT_NAMES, benchmark_concepts
-from smoothride.benchmark.measures import MEASURES, mean_and_spread, run_measures
+from smoothride.benchmark.measures import MEASURES, run_measures
 from smoothride.benchmark.roads import KM_H, RoadCase
 from smoothride.benchmark.run import BenchmarkSettings
 from smoothride.benchmark.tuning import (
@@ -62,7 +62,7 @@ def _without_timing(d: dict) -> dict:
 def test_the_screen_runs_the_sweeps_cars_as_columns_as_simulate_batch_runs_them(car):
     """Each concept's cars packed once, each seed's road written into their rows: the screen's
     measures equal, to the bit, those of simulate_batch's summaries on each seed."""
-    from smoothride.benchmark.measures import SUMMARY_FIELDS, measures_of
+    from smoothride.benchmark.measures import SUMMARY_SOURCES, measures_of
     from smoothride.benchmark.tuning import screen, sobol_points, sweep_cars
     from smoothride.simulation import simulate_batch
 
@@ -73,7 +73,7 @@ def test_the_screen_runs_the_sweeps_cars_as_columns_as_simulate_batch_runs_them(
         expected = []
         for seed in road_case.seeds:
             summaries = simulate_batch(cars, road_case.profile(seed), road_case.duration)
-            expected.append(measures_of({f: [getattr(s, f) for s in summaries] for f in SUMMARY_FIELDS.values()}, car))
+            expected.append(measures_of({f: [getattr(s, f) for s in summaries] for f in SUMMARY_SOURCES.values()}, car))
         np.testing.assert_array_equal(screen(cars, road_case), np.array(expected))
 
 
@@ -153,10 +153,10 @@ def test_a_tuned_point_simulated_alone_gives_the_fronts_numbers(doc, car):
         point = front["points"][0]
         concept = concept_of(car, front["concept"])
         alone = car.with_damper(concept.build(point["parameters"]))
-        mean, _ = mean_and_spread([run_measures(simulate(alone, road.profile(s), road.duration), alone)
-                                   for s in road.seeds])
-        for name in MEASURES:
-            assert getattr(mean, name) == pytest.approx(point[name], rel=1e-12, abs=1e-15), (front["concept"], name)
+        runs = [run_measures(simulate(alone, road.profile(s), road.duration), alone) for s in road.seeds]
+        mean = np.mean([[getattr(r, name) for name in MEASURES] for r in runs], axis=0)
+        for name, value in zip(MEASURES, mean, strict=True):
+            assert value == pytest.approx(point[name], rel=1e-12, abs=1e-15), (front["concept"], name)
         checked += 1
     assert checked >= 2
 

@@ -86,8 +86,8 @@ def test_the_step_filter_is_the_augmented_systems_matrix_exponential():
 
 def test_the_kernels_filter_run_on_a_sine_settles_to_annex_as_gain():
     """The compiled update itself (kernel.metrics.weighted), sample by sample on a sine at the thesis
-    car's step, against Annex A's |H| (0.1 %); and ISO 2631-1 Table 3's printed Wk at 1, 8 and
-    63 Hz (0.482, 1.036, 0.186) to half a unit of the last digit."""
+    car's step, against Annex A's |H| (1e-5; 1e-7 measured); and ISO 2631-1 Table 3's printed Wk at
+    1, 8 and 63 Hz (0.482, 1.036, 0.186) to half a unit of the last digit."""
     from smoothride.kernel.metrics import weighted
 
     dt = 1.0 / 3125.0
@@ -99,8 +99,8 @@ def test_the_kernels_filter_run_on_a_sine_settles_to_annex_as_gain():
         aw = np.array([weighted(met, 0, 1, math.sin(w * ti), w * math.cos(w * ti), packed, 0) for ti in t])
         settled = aw[t >= 6.0]
         gain = math.sqrt(2.0) * np.sqrt(np.mean(settled**2))  # whole periods: 6 s of 1, 8 and 63 Hz
-        assert gain == pytest.approx(float(iso2631.weighting_magnitude(f, WK)), rel=1e-3)
-        assert abs(gain - printed) <= 0.5e-3 + 1e-3 * printed
+        assert gain == pytest.approx(float(iso2631.weighting_magnitude(f, WK)), rel=1e-5)
+        assert abs(gain - printed) <= 0.5e-3 + 1e-9
 
 
 def _roads():

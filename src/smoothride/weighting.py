@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -151,17 +152,7 @@ class Weighting:
             Shape (8, 8) [-]: columns (Re v, Im v) of each pole of positive imaginary part, then
             the real poles' eigenvectors.
         """
-        a, _, _ = self.state_space()
-        poles, v = np.linalg.eig(a)
-        upper = [k for k in np.argsort(poles.imag, kind="stable")[::-1] if poles[k].imag > 0.0]
-        real = [k for k in range(poles.size) if poles[k].imag == 0.0]
-        columns = [part for k in upper for part in (v[:, k].real, v[:, k].imag)] + [v[:, k].real for k in real]
-        t = np.array(columns).T
-        modal = np.linalg.solve(t, a @ t)
-        mask = np.kron(np.eye(WK_STATES // 2), np.ones((2, 2))) == 0.0
-        if t.shape != a.shape or np.max(np.abs(modal[mask])) > 1e-9 * np.max(np.abs(modal)):
-            raise ParameterError(f"{self.name}: its poles do not pair into {WK_STATES // 2} modes")
-        return t
+        return _modes(self)[4].copy()
 
     def step_filters(self, dts) -> np.ndarray:
         """:meth:`step_filter` of each step in ``dts``, each distinct step once, all at once.
@@ -186,9 +177,7 @@ class Weighting:
         """
         dts = np.asarray(dts, dtype=float).ravel()
         h, where = np.unique(dts, return_inverse=True)
-        a, b, c = self.state_space()
-        poles, v = np.linalg.eig(a)
-        t = self.modal_basis()
+        a, b, c, (poles, v), t = _modes(self)
         to_modal = np.linalg.solve(t, v)  # eigenvectors in the modal basis
         from_eigen = np.linalg.inv(v)
         x = poles[None, :] * h[:, None]
@@ -217,6 +206,23 @@ class Weighting:
                                  np.broadcast_to(c @ t, (h.size, n))], axis=1)
         assert packed.shape[1] == N_FILTER
         return packed[where]
+
+
+@cache
+def _modes(weighting: Weighting):
+    """``(A, B, C, (poles, V), T)`` of a weighting: its state space, eigen-decomposition and modal
+    basis, made once (every run discretises the filter at its own step)."""
+    a, b, c = weighting.state_space()
+    poles, v = np.linalg.eig(a)
+    upper = [k for k in np.argsort(poles.imag, kind="stable")[::-1] if poles[k].imag > 0.0]
+    real = [k for k in range(poles.size) if poles[k].imag == 0.0]
+    columns = [part for k in upper for part in (v[:, k].real, v[:, k].imag)] + [v[:, k].real for k in real]
+    t = np.array(columns).T
+    modal = np.linalg.solve(t, a @ t)
+    mask = np.kron(np.eye(WK_STATES // 2), np.ones((2, 2))) == 0.0
+    if t.shape != a.shape or np.max(np.abs(modal[mask])) > 1e-9 * np.max(np.abs(modal)):
+        raise ParameterError(f"{weighting.name}: its poles do not pair into {WK_STATES // 2} modes")
+    return a, b, c, (poles, v), t
 
 
 #: the largest |pole x step| the filter's series is summed for [-] (its terms then fall below 1e-18

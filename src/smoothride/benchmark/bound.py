@@ -118,7 +118,7 @@ def road_velocity_intensity(road_class: str, speed: float) -> float:
 
 def _plant(car: LinearQuarterCar):
     """(A, B, G, outputs) of the car with Wk's states appended; outputs maps a_w, the tyre load ratio
-    and the travel to (row of the states, coefficient of u)."""
+    and the travel to their rows of the states (none has a term in u: Wk is strictly proper)."""
     m1, m2, k, kt = car.sprung_mass, car.unsprung_mass, car.suspension_rate, car.tire_rate
     af, bf, cf = WK.state_space()
     nf = af.shape[0]
@@ -137,25 +137,21 @@ def _plant(car: LinearQuarterCar):
     a[4:, :4] = np.outer(bf, a[1, :4])
     b[4:] = bf * b[1]
     outputs = {
-        "weighted_rms": (np.concatenate([np.zeros(4), cf]), 0.0),
-        "tire_load_ratio": (np.array([0.0, 0.0, kt / car.static_tire_load, 0.0, *np.zeros(nf)]), 0.0),
-        "rms_travel": (np.array([1.0, 0.0, 0.0, 0.0, *np.zeros(nf)]), 0.0),
+        "weighted_rms": np.concatenate([np.zeros(4), cf]),
+        "tire_load_ratio": np.array([0.0, 0.0, kt / car.static_tire_load, 0.0, *np.zeros(nf)]),
+        "rms_travel": np.array([1.0, 0.0, 0.0, 0.0, *np.zeros(nf)]),
     }
     return a, b, g, outputs
 
 
-def _rms(a_cl: np.ndarray, g: np.ndarray, gain: np.ndarray, outputs: dict, intensity: float) -> dict[str, float]:
-    """The stationary r.m.s. of each output under u = -gain X (the Lyapunov equation)."""
+def _rms(a_cl: np.ndarray, g: np.ndarray, outputs: dict, intensity: float) -> dict[str, float]:
+    """The stationary r.m.s. of each output of the closed loop ``a_cl`` (the Lyapunov equation)."""
     from scipy.linalg import solve_continuous_lyapunov
 
     if np.max(np.linalg.eigvals(a_cl).real) >= 0.0:
         raise ParameterError("the closed loop is not stable: no stationary r.m.s. values")
     p = solve_continuous_lyapunov(a_cl, -intensity * np.outer(g, g))
-    out = {}
-    for name, (row, feed) in outputs.items():
-        c = row - feed * gain
-        out[name] = float(math.sqrt(max(c @ p @ c, 0.0)))
-    return out
+    return {name: float(math.sqrt(max(row @ p @ row, 0.0))) for name, row in outputs.items()}
 
 
 def passive_rms(car: LinearQuarterCar, coefficient: float, intensity: float) -> dict[str, float]:
@@ -179,7 +175,7 @@ def passive_rms(car: LinearQuarterCar, coefficient: float, intensity: float) -> 
     a, b, g, outputs = _plant(car)
     gain = np.zeros(a.shape[0])
     gain[1], gain[3] = coefficient, -coefficient  # u = c (x4 - x2)
-    return _rms(a - np.outer(b, gain), g, gain, outputs, positive("intensity", intensity, "m^2/s"))
+    return _rms(a - np.outer(b, gain), g, outputs, positive("intensity", intensity, "m^2/s"))
 
 
 def lq_point(car: LinearQuarterCar, intensity: float, tire_weight: float, travel_weight: float) -> dict[str, float]:
@@ -204,13 +200,13 @@ def lq_point(car: LinearQuarterCar, intensity: float, tire_weight: float, travel
     from scipy.linalg import solve_continuous_are
 
     a, b, g, outputs = _plant(car)
-    q = np.outer(outputs["weighted_rms"][0], outputs["weighted_rms"][0])
-    q += tire_weight * np.outer(outputs["tire_load_ratio"][0], outputs["tire_load_ratio"][0])
-    q += travel_weight * np.outer(outputs["rms_travel"][0], outputs["rms_travel"][0])
+    q = np.outer(outputs["weighted_rms"], outputs["weighted_rms"])
+    q += tire_weight * np.outer(outputs["tire_load_ratio"], outputs["tire_load_ratio"])
+    q += travel_weight * np.outer(outputs["rms_travel"], outputs["rms_travel"])
     r = np.array([[_REGULARISER / car.sprung_mass**2]])
     p = solve_continuous_are(a, b[:, None], q, r)
     gain = (b @ p) / r[0, 0]
-    return _rms(a - np.outer(b, gain), g, gain, outputs, positive("intensity", intensity, "m^2/s"))
+    return _rms(a - np.outer(b, gain), g, outputs, positive("intensity", intensity, "m^2/s"))
 
 
 def lq_at(car: LinearQuarterCar, intensity: float, tire_load_ratio: float, rms_travel: float) -> dict[str, float]:

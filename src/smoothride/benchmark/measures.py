@@ -75,7 +75,7 @@ MEASURES = tuple(Measures.UNITS)
 
 #: the :class:`~smoothride.response.Summary` field each measure is read from (the tyre load ratio
 #: divides the r.m.s. dynamic tyre load by the static load)
-SUMMARY_FIELDS = {
+SUMMARY_SOURCES = {
     "comfort_weighted_rms": "weighted_rms", "vibration_dose_value": "vibration_dose_value",
     "rms_jerk": "rms_jerk", "peak_jerk": "peak_jerk", "tire_load_ratio": "rms_dynamic_tire_load",
     "liftoff_fraction": "liftoff_fraction", "rms_travel": "rms_travel", "peak_travel": "peak_travel",
@@ -89,7 +89,7 @@ def measures_of(columns: dict, car) -> np.ndarray:
     Parameters
     ----------
     columns : dict of str to ndarray
-        Summary columns of the cases, at least the values of :data:`SUMMARY_FIELDS`
+        Summary columns of the cases, at least the values of :data:`SUMMARY_SOURCES`
         (:func:`smoothride.batch.run_rows`) [each in ``Summary.UNITS``].
     car : QuarterCar
         Any of the cars (they share the static tyre load).
@@ -99,7 +99,7 @@ def measures_of(columns: dict, car) -> np.ndarray:
     ndarray
         Shape (n, len(MEASURES)), columns in :data:`MEASURES` order [their :attr:`Measures.UNITS`].
     """
-    out = np.column_stack([np.asarray(columns[SUMMARY_FIELDS[m]], dtype=float) for m in MEASURES])
+    out = np.column_stack([np.asarray(columns[SUMMARY_SOURCES[m]], dtype=float) for m in MEASURES])
     out[:, MEASURES.index("tire_load_ratio")] /= car.static_tire_load
     return out
 
@@ -121,25 +121,6 @@ def run_measures(response, car) -> Measures:
     """
     columns = {field: np.array([value]) for field, value in response.summary().as_dict().items()}
     return Measures(*map(float, measures_of(columns, car)[0]))
-
-
-def mean_and_spread(runs: list[Measures]) -> tuple[Measures, Measures]:
-    """The mean of ``runs`` (one per seed) and their spread, the sample standard deviation (0 for one run).
-
-    Parameters
-    ----------
-    runs : list of Measures
-        The same case on each seed.
-
-    Returns
-    -------
-    mean, spread : Measures
-        Field by field, in the fields' units.
-    """
-    table = np.array([[getattr(r, f) for f in MEASURES] for r in runs], dtype=float)
-    mean = table.mean(axis=0)
-    spread = table.std(axis=0, ddof=1) if len(runs) > 1 else np.zeros(len(MEASURES))
-    return Measures(*map(float, mean)), Measures(*map(float, spread))
 
 
 def finite_or_inf(values: np.ndarray) -> np.ndarray:

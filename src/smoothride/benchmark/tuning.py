@@ -30,7 +30,7 @@ import numpy as np
 from smoothride.benchmark.concepts import benchmark_concepts
 from smoothride.benchmark.measures import (
     MEASURES,
-    SUMMARY_FIELDS,
+    SUMMARY_SOURCES,
     Measures,
     finite_or_inf,
     measures_of,
@@ -357,7 +357,7 @@ def screen(cars: list[QuarterCar], road_case: RoadCase) -> np.ndarray:
 
     rows = cars_params(cars)
     travel = np.array([valve_travel(c) for c in cars], dtype=float)  # None -> NaN
-    fields = tuple(dict.fromkeys(SUMMARY_FIELDS.values()))
+    fields = tuple(SUMMARY_SOURCES.values())
     out = []
     for seed in road_case.seeds:
         road = road_case.profile(seed)
